@@ -1,0 +1,52 @@
+// What a sensor model needs from a world: cast rays at an instant. The simulator implements
+// it with Embree (sim/ray_caster.h); tests implement it with a few analytic shapes.
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Core>
+
+namespace galio {
+
+// Surface classes; they decide LiDAR reflectivity and whether a surface returns at all.
+enum class Material : uint8_t {
+  kAsphalt = 0,
+  kConcrete,
+  kMetal,
+  kGlass,
+  kFoliage,
+  kBark,
+  kWater,      // 903 nm is absorbed / reflected away: no return
+  kVehicle,    // painted metal
+  kPaint,      // road markings
+  kRetroReflector,  // signs, licence plates: reflectivity > 100 on the VLP-16 scale
+  kCount
+};
+
+const char* MaterialName(Material m);
+
+struct RayHit {
+  bool hit = false;
+  float range = 0.0f;                                // [m] along the unit direction
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();  // world frame, unit, facing the ray origin
+  Material material = Material::kConcrete;
+};
+
+class RayQuery {
+ public:
+  virtual ~RayQuery() = default;
+
+  // Casts n rays from one world-frame origin along unit world-frame directions at time t [s]
+  // (moving objects are placed where they are at t). keys[i] seeds the randomness of ray i
+  // (foliage pass-through), so a result depends only on its inputs, never on thread or order.
+  // Rays end at tmax [m]; misses have hit == false. Safe to call from several threads.
+  virtual void Cast(const Eigen::Vector3d& origin, const Eigen::Vector3f* directions, int n,
+                    double t, float tmax, const uint64_t* keys, RayHit* hits) const = 0;
+
+  // True when something opaque lies between origin and origin + tmax * direction at time t.
+  // Foliage counts as opaque for GNSS signals (L1 is strongly attenuated by wet canopies).
+  virtual bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                        double tmax, double t) const = 0;
+};
+
+}  // namespace galio

@@ -1,0 +1,12 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+# One test executable per *_test.cc; each test case is registered with CTest.
+file(GLOB GALIO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
+foreach(src ${GALIO_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE galio_sim GTest::gtest_main galio_warnings)
+  target_compile_definitions(${name} PRIVATE
+    GALIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GALIO_BINARY="$<TARGET_FILE:galio>")
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endforeach()
