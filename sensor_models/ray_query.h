@@ -36,11 +36,13 @@ class RayQuery {
  public:
   virtual ~RayQuery() = default;
 
-  // Casts n rays from one world-frame origin along unit world-frame directions at time t [s]
-  // (moving objects are placed where they are at t). keys[i] seeds the randomness of ray i
-  // (foliage pass-through), so a result depends only on its inputs, never on thread or order.
-  // Rays end at tmax [m]; misses have hit == false. Safe to call from several threads.
-  virtual void Cast(const Eigen::Vector3d& origin, const Eigen::Vector3f* directions, int n,
+  // Casts n rays from world-frame origins along unit world-frame directions at time t [s]
+  // (moving objects are placed where they are at t; the n rays of one call are close in time,
+  // e.g. one VLP-16 firing sequence of 35 us, so one t serves them all). keys[i] seeds the
+  // randomness of ray i (foliage pass-through), so a result depends only on its inputs, never
+  // on thread or call order. Rays end at tmax [m]; misses have hit == false. Safe to call
+  // from several threads at once.
+  virtual void Cast(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
                     double t, float tmax, const uint64_t* keys, RayHit* hits) const = 0;
 
   // True when something opaque lies between origin and origin + tmax * direction at time t.
