@@ -1,11 +1,26 @@
-// The `galio` command line: one subcommand per job.
-#include <iostream>
+// The `galio` command line: one subcommand per job. Errors in the user's input (options,
+// config files, scene files) exit with status 2 and a message naming the problem; failures
+// while running exit with status 1.
+#include <cstdio>
+#include <exception>
 
 #include <CLI/CLI.hpp>
+
+#include "estimator/common/params.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"galio: GPS-aided LiDAR-inertial state estimation and map building"};
   app.require_subcommand(1);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const galio::ConfigError& e) {
+    std::fprintf(stderr, "galio: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "galio: error: %s\n", e.what());
+    return 1;
+  }
   return 0;
 }

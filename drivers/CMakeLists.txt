@@ -1,7 +1,6 @@
-# Real-device input: UDP, serial, pcap and log files, decoded into the estimator's plain structs.
+# Real-device input and file formats: UDP, serial, pcap, logs, PCD and TUM files, datasets.
+# Codecs here are shared with the simulator, which writes what the devices would.
 file(GLOB_RECURSE GALIO_DRIVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
-if(GALIO_DRIVERS_SOURCES)
-  add_library(galio_drivers ${GALIO_DRIVERS_SOURCES})
-else()
-  add_library(galio_drivers INTERFACE)
-endif()
+add_library(galio_drivers ${GALIO_DRIVERS_SOURCES})
+target_include_directories(galio_drivers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(galio_drivers PUBLIC galio_estimator PRIVATE galio_warnings)

@@ -1,5 +1,7 @@
 #include "estimator/common/params_yaml.h"
 
+#include <functional>
+#include <map>
 #include <sstream>
 
 namespace galio {
@@ -43,23 +45,35 @@ void ApplyYaml(const YAML::Node& node, const std::string& source, ParamSet* para
 }
 
 YAML::Node ParamsToYaml(const ParamSet& params) {
-  YAML::Node root;
+  // Group the dotted keys into a tree first, then build YAML bottom-up: yaml-cpp's
+  // operator[] on a fresh child does not attach grandchildren reliably.
+  struct Tree {
+    std::map<std::string, Tree> children;
+    std::string value;
+    bool leaf = false;
+  };
+  Tree root;
   for (const auto& [key, entry] : params.entries()) {
-    std::vector<std::string> parts;
+    Tree* node = &root;
     std::stringstream ss(key);
-    std::string part;
-    while (std::getline(ss, part, '.')) parts.push_back(part);
-    // Walk down with fresh handles; yaml-cpp node assignment would alias otherwise.
-    std::vector<YAML::Node> chain{root};
-    for (size_t i = 0; i + 1 < parts.size(); ++i) chain.push_back(chain.back()[parts[i]]);
-    const std::string value = entry.get();
-    if (!value.empty() && value.front() == '[') {
-      chain.back()[parts.back()] = YAML::Load(value);
-    } else {
-      chain.back()[parts.back()] = value;
-    }
+    for (std::string part; std::getline(ss, part, '.');) node = &node->children[part];
+    node->leaf = true;
+    node->value = entry.get();
   }
-  return root;
+  std::function<YAML::Node(const Tree&)> build = [&](const Tree& t) {
+    if (t.leaf) {
+      if (!t.value.empty() && t.value.front() == '[') {
+        YAML::Node seq = YAML::Load(t.value);
+        seq.SetStyle(YAML::EmitterStyle::Flow);
+        return seq;
+      }
+      return YAML::Node(t.value);
+    }
+    YAML::Node map(YAML::NodeType::Map);
+    for (const auto& [name, child] : t.children) map[name] = build(child);
+    return map;
+  };
+  return build(root);
 }
 
 }  // namespace galio

@@ -1,0 +1,26 @@
+// A one-line progress bar on stderr, redrawn in place; quiet when stderr is not a terminal
+// except for a line per stage, so CI logs stay short.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace galio {
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(std::string title);
+  ~ProgressBar();
+  void Update(const std::string& stage, double fraction);
+  void Finish();
+
+ private:
+  std::string title_;
+  std::string last_stage_;
+  int last_permille_ = -1;
+  bool tty_;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace galio

@@ -1,0 +1,146 @@
+#include "drivers/files/pcd_io.h"
+
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace galio {
+namespace {
+
+#pragma pack(push, 1)
+struct PcdRecord {
+  float x, y, z, intensity;
+  uint16_t ring;
+  float time;
+};
+#pragma pack(pop)
+static_assert(sizeof(PcdRecord) == 22, "PCD record must be packed");
+
+[[noreturn]] void Fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error("PCD file '" + path + "': " + what);
+}
+
+struct Field {
+  size_t offset = 0;
+  int size = 0;
+  char type = 'F';
+};
+
+template <class T>
+T ReadAs(const char* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+double ReadNumber(const char* p, const Field& f) {
+  if (f.type == 'F' && f.size == 4) return ReadAs<float>(p);
+  if (f.type == 'F' && f.size == 8) return ReadAs<double>(p);
+  if (f.type == 'U' && f.size == 1) return ReadAs<uint8_t>(p);
+  if (f.type == 'U' && f.size == 2) return ReadAs<uint16_t>(p);
+  if (f.type == 'U' && f.size == 4) return ReadAs<uint32_t>(p);
+  if (f.type == 'I' && f.size == 2) return ReadAs<int16_t>(p);
+  if (f.type == 'I' && f.size == 4) return ReadAs<int32_t>(p);
+  return 0.0;
+}
+
+}  // namespace
+
+void WritePcd(const std::string& path, const LidarScan& scan) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  if (!out) Fail(path, "cannot open for writing");
+  const size_t n = scan.points.size();
+  out << "# .PCD v0.7 - Point Cloud Data file format\n"
+      << "VERSION 0.7\n"
+      << "FIELDS x y z intensity ring time\n"
+      << "SIZE 4 4 4 4 2 4\n"
+      << "TYPE F F F F U F\n"
+      << "COUNT 1 1 1 1 1 1\n"
+      << "WIDTH " << n << "\n"
+      << "HEIGHT 1\n"
+      << "VIEWPOINT 0 0 0 1 0 0 0\n"
+      << "POINTS " << n << "\n"
+      << "DATA binary\n";
+  std::vector<PcdRecord> records(n);
+  for (size_t i = 0; i < n; ++i) {
+    const LidarPoint& p = scan.points[i];
+    records[i] = {p.x, p.y, p.z, p.intensity, p.ring, p.time};
+  }
+  out.write(reinterpret_cast<const char*>(records.data()),
+            static_cast<std::streamsize>(n * sizeof(PcdRecord)));
+  out.close();
+  if (!out) Fail(path, "write failed (disk full?)");
+}
+
+LidarScan ReadPcd(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, "cannot open");
+  std::vector<std::string> names;
+  std::vector<int> sizes, counts;
+  std::vector<char> types;
+  size_t points = 0;
+  bool has_points = false;
+  std::string line, data;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::string key;
+    ls >> key;
+    if (key == "FIELDS") {
+      for (std::string s; ls >> s;) names.push_back(s);
+    } else if (key == "SIZE") {
+      for (int s; ls >> s;) sizes.push_back(s);
+    } else if (key == "TYPE") {
+      for (char c; ls >> c;) types.push_back(c);
+    } else if (key == "COUNT") {
+      for (int c; ls >> c;) counts.push_back(c);
+    } else if (key == "POINTS") {
+      has_points = static_cast<bool>(ls >> points);
+    } else if (key == "DATA") {
+      ls >> data;
+      break;
+    }
+  }
+  if (data != "binary") Fail(path, "only 'DATA binary' is supported (found '" + data + "')");
+  if (names.empty() || names.size() != sizes.size() || names.size() != types.size()) {
+    Fail(path, "FIELDS, SIZE and TYPE disagree");
+  }
+  if (!has_points) Fail(path, "no POINTS line");
+  if (counts.empty()) counts.assign(names.size(), 1);
+  std::map<std::string, Field> fields;
+  size_t stride = 0;
+  for (size_t i = 0; i < names.size(); ++i) {
+    fields[names[i]] = {stride, sizes[i], types[i]};
+    stride += static_cast<size_t>(sizes[i]) * static_cast<size_t>(counts[i]);
+  }
+  for (const char* required : {"x", "y", "z"}) {
+    if (!fields.count(required)) Fail(path, std::string("no field '") + required + "'");
+  }
+  std::vector<char> buffer(points * stride);
+  in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+  if (static_cast<size_t>(in.gcount()) != buffer.size()) {
+    Fail(path, "truncated: header promises " + std::to_string(points) + " points");
+  }
+  auto get = [&](const char* rec, const char* name) {
+    const auto it = fields.find(name);
+    return it == fields.end() ? 0.0 : ReadNumber(rec + it->second.offset, it->second);
+  };
+  LidarScan scan;
+  scan.points.resize(points);
+  for (size_t i = 0; i < points; ++i) {
+    const char* rec = buffer.data() + i * stride;
+    LidarPoint& p = scan.points[i];
+    p.x = static_cast<float>(get(rec, "x"));
+    p.y = static_cast<float>(get(rec, "y"));
+    p.z = static_cast<float>(get(rec, "z"));
+    p.intensity = static_cast<float>(get(rec, "intensity"));
+    p.ring = static_cast<uint16_t>(get(rec, "ring"));
+    p.time = static_cast<float>(get(rec, "time"));
+  }
+  return scan;
+}
+
+}  // namespace galio

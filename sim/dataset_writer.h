@@ -1,0 +1,54 @@
+// Writes a simulated dataset (format in README.md, "Dataset format"). Files go to a staging
+// folder beside the target and are moved into place by Commit(), so a failed or interrupted
+// run never leaves a half-written dataset under the requested name.
+#pragma once
+
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "estimator/common/sensor_data.h"
+#include "estimator/common/stamped_pose.h"
+
+namespace galio {
+
+class DatasetWriter {
+ public:
+  // Throws std::runtime_error when `out_dir` exists and is not empty (unless `overwrite`),
+  // or when the staging folder cannot be created.
+  DatasetWriter(const std::string& out_dir, bool overwrite, bool kitti);
+  ~DatasetWriter();  // removes the staging folder unless committed
+  DatasetWriter(const DatasetWriter&) = delete;
+  DatasetWriter& operator=(const DatasetWriter&) = delete;
+
+  // Path of a file inside the staging folder (for images written by others).
+  std::string StagedPath(const std::string& relative) const;
+
+  void AddImu(const ImuSample& sample);
+  void AddNmea(const std::string& sentences);
+  // Scans must come in order; index is the revolution number.
+  void AddScan(int index, const LidarScan& scan);
+  void WriteGroundTruth(const Trajectory& truth);
+  void WriteReferenceIns(const Trajectory& reference);
+  void WriteMeta(const YAML::Node& meta);
+
+  // Closes every file, checks it was written completely, and moves the dataset into place.
+  void Commit();
+
+ private:
+  void CloseStreams();
+
+  std::string out_dir_;
+  std::string staging_dir_;
+  bool overwrite_;
+  bool kitti_;
+  bool committed_ = false;
+  FILE* imu_ = nullptr;
+  FILE* nmea_ = nullptr;
+  FILE* lidar_index_ = nullptr;
+  FILE* kitti_times_ = nullptr;
+};
+
+}  // namespace galio

@@ -1,0 +1,44 @@
+// One simulation run: scene -> vehicle drive -> ground-truth spline -> sensors -> dataset.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "sim/simulation_config.h"
+
+namespace galio {
+
+struct SimulationRequest {
+  std::string scene = "industrial";  // scene name or YAML path
+  uint64_t seed = 1;
+  double duration_s = 0;             // <= 0: the whole route
+  SimConfig config;
+  std::string out_dir;
+  bool overwrite = false;
+  bool kitti = false;                // also write the KITTI-odometry export
+  bool render = true;                // scene_top.png and lidar_scan.png
+  int threads = 1;                   // ray-casting threads; output does not depend on it
+};
+
+struct SimulationSummary {
+  double simulated_s = 0;     // dataset duration [s]
+  double route_length_m = 0;  // distance driven [m]
+  int revolutions = 0;
+  int64_t points = 0;
+  int imu_samples = 0;
+  int gnss_epochs = 0;
+  int gnss_invalid = 0;       // epochs without a fix
+  double wall_drive_s = 0, wall_sensors_s = 0, wall_lidar_s = 0, wall_render_s = 0,
+         wall_total_s = 0;     // wall-clock time by stage [s]
+  std::string render_error;   // why pictures are missing, when they are
+};
+
+// Progress: stage name and overall fraction in [0, 1].
+using ProgressFn = std::function<void(const std::string& stage, double fraction)>;
+
+// Runs the request and writes the dataset. Throws ConfigError or std::runtime_error naming the
+// problem; then nothing is left under request.out_dir.
+SimulationSummary RunSimulation(const SimulationRequest& request, const ProgressFn& progress);
+
+}  // namespace galio

@@ -1,0 +1,101 @@
+// ParamSet: typed, range-checked parameters from YAML and key=value.
+#include <gtest/gtest.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include "estimator/common/params.h"
+#include "estimator/common/params_yaml.h"
+
+namespace galio {
+namespace {
+
+struct Inner {
+  double rate_hz = 10;
+  Eigen::Vector3d offset_m = Eigen::Vector3d(1, 2, 3);
+  template <class V>
+  void VisitParams(V& v) {
+    v.Double("rate_hz", &rate_hz, "Hz", 1, 100, "a rate");
+    v.Vec3("offset_m", &offset_m, "m", "an offset");
+  }
+};
+
+struct Outer {
+  int count = 3;
+  bool on = false;
+  std::string mode = "a";
+  Inner inner;
+  template <class V>
+  void VisitParams(V& v) {
+    v.Int("count", &count, "", 0, 10, "a count");
+    v.Bool("on", &on, "a switch");
+    v.String("mode", &mode, {"a", "b"}, "a mode");
+    v.Group("inner", &inner);
+  }
+};
+
+TEST(Params, SetsNestedValues) {
+  Outer o;
+  ParamSet p = ParamSet::Of(&o);
+  p.SetAssignment("inner.rate_hz=42.5");
+  p.Set("count", "7");
+  p.Set("on", "true");
+  p.Set("mode", "b");
+  p.Set("inner.offset_m", "[0.5, -1, 2]");
+  EXPECT_DOUBLE_EQ(o.inner.rate_hz, 42.5);
+  EXPECT_EQ(o.count, 7);
+  EXPECT_TRUE(o.on);
+  EXPECT_EQ(o.mode, "b");
+  EXPECT_DOUBLE_EQ(o.inner.offset_m.y(), -1.0);
+}
+
+TEST(Params, RejectsBadInputNamingTheKey) {
+  Outer o;
+  ParamSet p = ParamSet::Of(&o);
+  auto message = [&](const std::string& a) {
+    try {
+      p.SetAssignment(a);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("inner.nope=1").find("inner.nope"), std::string::npos);
+  EXPECT_NE(message("inner.rate_hz=1000").find("out of range"), std::string::npos);
+  EXPECT_NE(message("inner.rate_hz=-5").find("inner.rate_hz"), std::string::npos);
+  EXPECT_NE(message("count=2.5").find("not an integer"), std::string::npos);
+  EXPECT_NE(message("mode=c").find("not one of"), std::string::npos);
+  EXPECT_NE(message("inner.offset_m=1,2").find("3 numbers"), std::string::npos);
+  EXPECT_NE(message("inner.rate_hz=abc").find("not a number"), std::string::npos);
+  EXPECT_NE(message("novalue").find("key=value"), std::string::npos);
+  EXPECT_DOUBLE_EQ(o.inner.rate_hz, 10.0);  // nothing changed by failed assignments
+}
+
+TEST(Params, YamlRoundTrip) {
+  Outer o;
+  ParamSet p = ParamSet::Of(&o);
+  ApplyYaml(YAML::Load("count: 4\ninner:\n  rate_hz: 20\n  offset_m: [3, 2, 1]\n"), "test.yaml",
+            &p);
+  EXPECT_EQ(o.count, 4);
+  EXPECT_DOUBLE_EQ(o.inner.offset_m.x(), 3.0);
+  Outer copy;
+  ParamSet q = ParamSet::Of(&copy);
+  ApplyYaml(ParamsToYaml(p), "dump", &q);
+  EXPECT_EQ(copy.count, 4);
+  EXPECT_DOUBLE_EQ(copy.inner.rate_hz, 20.0);
+  EXPECT_DOUBLE_EQ(copy.inner.offset_m.z(), 1.0);
+}
+
+TEST(Params, YamlUnknownKeyNamesFileAndKey) {
+  Outer o;
+  ParamSet p = ParamSet::Of(&o);
+  try {
+    ApplyYaml(YAML::Load("inner:\n  rat_hz: 20\n"), "my.yaml", &p);
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("my.yaml"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("inner.rat_hz"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace galio
