@@ -1,0 +1,133 @@
+// The simulator's world for the sensor models: Embree ray casting against a Scene.
+//
+// Static opaque surfaces (terrain grid, boxes, cylinder prisms, tree trunks) are meshes in one
+// Embree scene; canopies and water are user geometries in the same scene (exact ellipsoid and
+// plane math in the callbacks); moving vehicles are intersected analytically per call, at
+// their pose at the call's time, and the nearer of the two results wins.
+#pragma once
+
+#include <embree3/rtcore.h>
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "sensor_models/ray_query.h"
+#include "sim/canopy_water_geometry.h"
+#include "sim/scene.h"
+
+namespace galio {
+
+// Defaults from a VLP-16 street scan of a city scene (one core, thread CPU time): 16-ray
+// packets ~10.5 M rays/s, rtcIntersect1M streams ~9.2 M, single rays ~6.0 M; build quality
+// made no measurable difference; robust traversal cost ~10 % and removed no leak in 580,000
+// scan rays (leaks need a ray exactly through a shared edge), so it is off by default.
+struct RayCasterConfig {
+  int cylinder_sides = 16;               // [-] faces of the prism standing in for a cylinder
+  std::string ray_mode = "packet16";     // how Cast calls Embree: packet16, single or stream
+  std::string build_quality = "medium";  // Embree BVH build: low, medium or high
+  bool robust = false;                   // RTC_SCENE_FLAG_ROBUST: slower, no edge leaks
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.Int("cylinder_sides", &cylinder_sides, "-", 3, 256, "sides of a cylinder's prism");
+    v.String("ray_mode", &ray_mode, {"packet16", "single", "stream"},
+             "Embree call: rtcIntersect16, rtcIntersect1 per ray, or rtcIntersect1M");
+    v.String("build_quality", &build_quality, {"low", "medium", "high"}, "Embree BVH quality");
+    v.Bool("robust", &robust, "robust (watertight-leaning) traversal; slower");
+  }
+};
+
+class RayCaster : public RayQuery {
+ public:
+  // Builds the Embree scene; throws ConfigError for bad scene values and std::runtime_error
+  // for Embree failures (out of memory, invalid device), naming the step.
+  explicit RayCaster(const Scene& scene, const RayCasterConfig& config = RayCasterConfig());
+  ~RayCaster() override;
+  // Embree keeps pointers to members (error text, shape arrays): neither copy nor move.
+  RayCaster(const RayCaster&) = delete;
+  RayCaster& operator=(const RayCaster&) = delete;
+  RayCaster(RayCaster&&) = delete;
+  RayCaster& operator=(RayCaster&&) = delete;
+
+  // See RayQuery. Foliage hits depend on keys[i] and the tree only; keys may be nullptr, then
+  // a ray's index within the call is its key.
+  void Cast(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n, double t,
+            float tmax, const uint64_t* keys, RayHit* hits) const override;
+  // Opaque: everything but water; canopies count as solid.
+  bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double tmax,
+                double t) const override;
+
+  size_t TerrainQuadCount() const { return terrain_quads_; }
+  size_t ObjectTriangleCount() const { return object_materials_.size(); }
+
+ private:
+  enum class Mode { kPacket16, kSingle, kStream };
+  // A mover's box at the time of one call: centre, heading, half extents.
+  struct PlacedMover {
+    Eigen::Vector3d centre;
+    float cos_yaw, sin_yaw;
+    Eigen::Vector3f half;
+    Material material;
+  };
+  struct DeviceDeleter {
+    void operator()(RTCDeviceTy* d) const { rtcReleaseDevice(d); }
+  };
+  struct SceneDeleter {
+    void operator()(RTCSceneTy* s) const { rtcReleaseScene(s); }
+  };
+
+  void AddTerrain(const Scene& scene);
+  void AddObjects(const Scene& scene);
+  void AddCanopies(const Scene& scene);
+  void AddWater(const Scene& scene);
+  void ThrowOnError(const std::string& step) const;
+  static void OnEmbreeError(void* user, RTCError code, const char* message);
+
+  // Ray masks: GNSS line-of-sight rays skip water, LiDAR rays see everything.
+  static constexpr unsigned kMaskOpaque = 1u;
+  static constexpr unsigned kMaskWater = 2u;
+  static constexpr unsigned kMaskAll = kMaskOpaque | kMaskWater;
+
+  void PlaceMovers(double t, std::vector<PlacedMover>* placed) const;
+  // Ray against one placed mover for t in (0, tmax): distance and world-frame outward normal.
+  static bool IntersectMover(const PlacedMover& m, const Eigen::Vector3d& origin,
+                             const Eigen::Vector3f& direction, float tmax, float* t,
+                             Eigen::Vector3f* normal);
+  // Turns Embree's answer for ray i into a RayHit, then lets a nearer mover override it.
+  void Finish(unsigned geom_id, unsigned prim_id, float tfar, const Eigen::Vector3f& ng,
+              const Eigen::Vector3d& origin, const Eigen::Vector3f& direction, float tmax,
+              uint64_t key, const std::vector<PlacedMover>& movers, RayHit* hit) const;
+  void CastPackets(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
+                   float tmax, CastContext* ctx, const std::vector<PlacedMover>& movers,
+                   RayHit* hits) const;
+  void CastSingle(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
+                  float tmax, CastContext* ctx, const std::vector<PlacedMover>& movers,
+                  RayHit* hits) const;
+  void CastStream(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
+                  float tmax, CastContext* ctx, const std::vector<PlacedMover>& movers,
+                  RayHit* hits) const;
+
+  Mode mode_;
+  int cylinder_sides_;
+  Terrain terrain_;  // mover heights
+  std::vector<MovingVehicle> movers_;
+  std::vector<CanopyShape> canopies_;
+  std::vector<WaterShape> water_;
+  std::vector<Material> object_materials_;  // per triangle of the object mesh
+  size_t terrain_quads_ = 0;
+  // Last message of Embree's error callback, which may run on Embree's build threads.
+  struct ErrorLog {
+    std::mutex mutex;
+    std::string text;
+  };
+  mutable ErrorLog error_log_;
+
+  std::unique_ptr<RTCDeviceTy, DeviceDeleter> device_;
+  std::unique_ptr<RTCSceneTy, SceneDeleter> scene_;  // after device_: released first
+};
+
+}  // namespace galio

@@ -1,0 +1,162 @@
+#include "sim/scene_route.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "estimator/common/params.h"
+
+namespace galio {
+namespace {
+
+// Turns smaller than this are treated as straight (no arc).
+constexpr double kStraightRad = 1e-6;
+// A closed route's start may kink by at most this much (it gets no arc).
+constexpr double kStartKinkRad = 0.01;
+// Straight kept between an arc and an end of the route that has no arc [m].
+constexpr double kEndStraightM = 1.0;
+
+// A straight line or a circular arc of the filleted path.
+struct Piece {
+  bool arc = false;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();  // line: start; arc: centre
+  Eigen::Vector2d dir = Eigen::Vector2d::Zero();     // line: unit direction
+  double radius = 0;
+  double angle0 = 0;  // arc: polar angle of the start point about the centre
+  double sweep = 0;   // arc: signed turn, + counter-clockwise
+  double length = 0;
+
+  Eigen::Vector2d At(double s) const {
+    if (!arc) return origin + s * dir;
+    const double a = angle0 + sweep * (length > 0 ? s / length : 0.0);
+    return origin + radius * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+};
+
+struct Corner {
+  double turn = 0;     // signed turn angle, + left [rad]
+  double radius = 0;   // 0: no arc
+  double tangent = 0;  // distance from the corner point to each arc end [m]
+};
+
+double Cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return a.x() * b.y() - a.y() * b.x();
+}
+
+std::string Text(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string Point(const Eigen::Vector2d& p) { return "(" + Text(p.x()) + ", " + Text(p.y()) + ")"; }
+
+}  // namespace
+
+std::vector<Eigen::Vector2d> ShapeRoute(const std::vector<Eigen::Vector2d>& corners_in, bool closed,
+                                        const RouteShape& shape, const std::string& where) {
+  std::vector<Eigen::Vector2d> w = corners_in;
+  // A closed route written with its start repeated at the end: drop the repeat.
+  if (closed && w.size() > 1 && (w.back() - w.front()).norm() < 1e-9) w.pop_back();
+  const size_t n = w.size();
+  if (n < (closed ? 3u : 2u)) {
+    throw ConfigError(where + ": a " + std::string(closed ? "closed" : "open") +
+                      " route needs at least " + (closed ? "3" : "2") + " distinct points");
+  }
+  const size_t segments = closed ? n : n - 1;
+  auto next = [&](size_t i) { return (i + 1) % n; };
+  auto prev = [&](size_t i) { return (i + n - 1) % n; };
+  for (size_t i = 0; i < segments; ++i) {
+    if ((w[next(i)] - w[i]).norm() < 0.5) {
+      throw ConfigError(where + "[" + std::to_string(i) + "]: point " + Point(w[i]) +
+                        " is less than 0.5 m from the next one");
+    }
+  }
+
+  // Turn angle at every corner that has two straights.
+  std::vector<Corner> corner(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (!closed && (i == 0 || i + 1 == n)) continue;
+    const Eigen::Vector2d in = (w[i] - w[prev(i)]).normalized();
+    const Eigen::Vector2d out = (w[next(i)] - w[i]).normalized();
+    corner[i].turn = std::atan2(Cross(in, out), in.dot(out));
+  }
+  if (closed && std::abs(corner[0].turn) > kStartKinkRad) {
+    throw ConfigError(where +
+                      "[0]: the start of a closed route must lie on a straight stretch, "
+                      "but the route turns there by " +
+                      Text(corner[0].turn * 180.0 / M_PI) + " deg");
+  }
+  if (closed) corner[0].turn = 0.0;  // a tiny kink at the start needs no arc
+  auto has_arc = [&](size_t i) { return std::abs(corner[i].turn) > kStraightRad; };
+
+  // Radius per corner: as asked, but small enough that the arc fits its straights (shared
+  // half and half with a neighbouring arc).
+  for (size_t i = 0; i < n; ++i) {
+    if (!has_arc(i)) continue;
+    const double half_tan = std::tan(0.5 * std::abs(corner[i].turn));
+    double radius = shape.corner_radius_m;
+    for (size_t j : {prev(i), next(i)}) {
+      const double len = (w[j] - w[i]).norm();
+      const double room = has_arc(j) ? 0.5 * len : len - kEndStraightM;
+      radius = std::min(radius, room / half_tan);
+    }
+    if (!(radius >= shape.min_corner_radius_m)) {
+      throw ConfigError(where + "[" + std::to_string(i) + "]: corner at " + Point(w[i]) +
+                        " turning " + Text(corner[i].turn * 180.0 / M_PI) +
+                        " deg leaves room for a radius of " + Text(radius) +
+                        " m only (min_corner_radius_m " + Text(shape.min_corner_radius_m) +
+                        "): move the points apart");
+    }
+    corner[i].radius = radius;
+    corner[i].tangent = radius * half_tan;
+  }
+
+  // Straights and arcs in driving order, starting at w[0].
+  std::vector<Piece> pieces;
+  for (size_t i = 0; i < segments; ++i) {
+    const size_t j = next(i);
+    const Eigen::Vector2d dir = (w[j] - w[i]).normalized();
+    Piece line;
+    line.origin = w[i] + corner[i].tangent * dir;
+    line.dir = dir;
+    line.length = (w[j] - w[i]).norm() - corner[i].tangent - corner[j].tangent;
+    if (line.length > 1e-9) pieces.push_back(line);
+    if (corner[j].radius > 0) {
+      const Eigen::Vector2d start = w[j] - corner[j].tangent * dir;
+      const Eigen::Vector2d left(-dir.y(), dir.x());
+      Piece arc;
+      arc.arc = true;
+      arc.radius = corner[j].radius;
+      arc.origin = start + (corner[j].turn > 0 ? 1.0 : -1.0) * arc.radius * left;
+      const Eigen::Vector2d r0 = start - arc.origin;
+      arc.angle0 = std::atan2(r0.y(), r0.x());
+      arc.sweep = corner[j].turn;
+      arc.length = arc.radius * std::abs(arc.sweep);
+      pieces.push_back(arc);
+    }
+  }
+
+  // Even resampling by arc length.
+  double total = 0;
+  for (const Piece& p : pieces) total += p.length;
+  const int steps =
+      std::max(closed ? 3 : 1, static_cast<int>(std::lround(total / shape.spacing_m)));
+  const double step = total / steps;
+  const int count = closed ? steps : steps + 1;
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(count);
+  size_t k = 0;
+  double piece_start = 0;
+  for (int i = 0; i < count; ++i) {
+    const double s = i * step;
+    while (k + 1 < pieces.size() && s > piece_start + pieces[k].length) {
+      piece_start += pieces[k].length;
+      ++k;
+    }
+    out.push_back(pieces[k].At(std::min(s - piece_start, pieces[k].length)));
+  }
+  return out;
+}
+
+}  // namespace galio
