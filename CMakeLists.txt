@@ -23,6 +23,7 @@ target_compile_options(galio_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-un
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
+find_package(Ceres 2.1 REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)

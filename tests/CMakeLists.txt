@@ -8,7 +8,7 @@ file(GLOB GALIO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_tes
 foreach(src ${GALIO_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE galio_sim GTest::gtest_main galio_warnings)
+  target_link_libraries(${name} PRIVATE galio_sim GTest::gmock GTest::gtest_main galio_warnings)
   target_compile_definitions(${name} PRIVATE
     GALIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GALIO_BINARY="$<TARGET_FILE:galio>")
   if(name IN_LIST GALIO_PCL_TESTS)
