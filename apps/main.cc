@@ -6,11 +6,15 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/evaluate_command.h"
+#include "apps/simulate_command.h"
 #include "estimator/common/params.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"galio: GPS-aided LiDAR-inertial state estimation and map building"};
   app.require_subcommand(1);
+  galio::AddSimulateCommand(&app);
+  galio::AddEvaluateCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,226 @@
+#include "apps/evaluate_command.h"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <stdexcept>
+
+#include "drivers/files/tum_io.h"
+#include "estimator/common/params.h"
+
+namespace galio {
+namespace {
+
+struct EvaluateOptions {
+  std::string truth_path;
+  std::string estimate_path;
+  std::string json_path;
+  std::string align = "se3";
+  double align_first_s = 0.0;
+  std::vector<double> segments_m = {100.0};
+  double segment_step_m = 1.0;
+  double max_gap_s = 0.1;
+};
+
+// --- JSON: just the few shapes the result needs. ---
+std::string JsonString(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char esc[8];
+      std::snprintf(esc, sizeof(esc), "\\u%04x", c);
+      out += esc;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+std::string JsonNumber(double x) {
+  if (!std::isfinite(x)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.10g", x);
+  return text;
+}
+
+std::string JsonArray(const std::vector<double>& values) {
+  std::string out = "[";
+  for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + JsonNumber(values[i]);
+  return out + "]";
+}
+
+std::string JsonStats(const ErrorStats& s) {
+  std::ostringstream o;
+  o << "{\"count\": " << s.count << ", \"max\": " << JsonNumber(s.max)
+    << ", \"min\": " << JsonNumber(s.min) << ", \"mean\": " << JsonNumber(s.mean)
+    << ", \"sd\": " << JsonNumber(s.sd) << ", \"rmse\": " << JsonNumber(s.rmse)
+    << ", \"median\": " << JsonNumber(s.median) << "}";
+  return o.str();
+}
+
+// Writes beside the target and renames, so a reader never sees half a file.
+void WriteFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out << text;
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write '" + path + "'");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "'");
+  }
+}
+
+// --- The readable report. ---
+void PrintStatsRow(const char* name, const ErrorStats& s) {
+  std::printf("%-22s %9.4f %9.4f %9.4f %9.4f %9.4f %9.4f\n", name, s.max, s.min, s.mean, s.sd,
+              s.rmse, s.median);
+}
+
+void PrintReport(const EvaluationResult& r) {
+  std::printf("associated poses       %d of %d (%d outside the truth's span, %d in truth gaps)\n",
+              r.associated, r.estimate_poses, r.outside_truth_span, r.in_truth_gap);
+  std::printf("evaluated span         %.2f s, %.1f m of truth travel\n", r.duration_s,
+              r.path_length_m);
+  std::printf("alignment              %s", r.alignment.c_str());
+  if (r.alignment != "none") {
+    std::printf(" on %d poses", r.alignment_poses);
+    if (r.align_first_s > 0) std::printf(" (first %.2f s)", r.align_first_s);
+    if (r.alignment == "sim3") std::printf(", scale %.6f", r.T_truth_est.scale);
+  }
+  std::printf("\n\n%-22s %9s %9s %9s %9s %9s %9s\n", "absolute error", "max", "min", "mean", "SD",
+              "RMSE", "median");
+  PrintStatsRow("position [m]", r.position_error_m);
+  PrintStatsRow("rotation [deg]", r.rotation_error_deg);
+  std::printf("\n%-22s %9s %16s %22s\n", "relative error", "segments", "translation [%]",
+              "rotation [deg/100 m]");
+  for (const SegmentError& s : r.segments) {
+    char label[32];
+    std::snprintf(label, sizeof(label), "L = %.0f m", s.length_m);
+    if (s.segments == 0) {
+      std::printf("%-22s %9d %16s %22s\n", label, 0, "(path too short)", "-");
+    } else {
+      std::printf("%-22s %9d %16.3f %22.4f\n", label, s.segments, s.translation_pct,
+                  s.rotation_deg_per_100m);
+    }
+  }
+}
+
+Trajectory ReadInput(const std::string& option, const std::string& path) {
+  try {
+    return ReadTum(path);
+  } catch (const std::runtime_error& e) {
+    throw ConfigError(option + ": " + e.what());
+  }
+}
+
+void Run(const EvaluateOptions& o) {
+  EvaluationConfig config;
+  ParseAlignmentMode(o.align);  // reject a bad option before reading any file
+  config.alignment = o.align;
+  config.align_first_s = o.align_first_s;
+  config.segment_lengths_m = o.segments_m;
+  config.segment_step_m = o.segment_step_m;
+  config.max_gap_s = o.max_gap_s;
+  const Trajectory truth = ReadInput("--truth", o.truth_path);
+  const Trajectory estimate = ReadInput("--estimate", o.estimate_path);
+
+  EvaluationResult result;
+  try {
+    result = EvaluateTrajectory(truth, estimate, config);
+  } catch (const std::runtime_error& e) {
+    // Everything that can go wrong here comes from the two input files.
+    throw ConfigError(o.estimate_path + " against " + o.truth_path + ": " + e.what());
+  }
+  std::printf("evaluate %s against %s\n", o.estimate_path.c_str(), o.truth_path.c_str());
+  PrintReport(result);
+  if (!o.json_path.empty()) {
+    WriteFileAtomically(o.json_path,
+                        EvaluationJson(result, o.truth_path, o.estimate_path, o.max_gap_s));
+    std::printf("\nwrote %s\n", o.json_path.c_str());
+  }
+}
+
+}  // namespace
+
+std::string EvaluationJson(const EvaluationResult& r, const std::string& truth_path,
+                           const std::string& estimate_path, double max_gap_s) {
+  const Similarity3& S = r.T_truth_est;
+  std::ostringstream o;
+  o << "{\n  \"truth\": " << JsonString(truth_path)
+    << ",\n  \"estimate\": " << JsonString(estimate_path) << ",\n";
+  o << "  \"association\": {\"estimate_poses\": " << r.estimate_poses
+    << ", \"truth_poses\": " << r.truth_poses << ", \"associated\": " << r.associated
+    << ", \"outside_truth_span\": " << r.outside_truth_span
+    << ", \"in_truth_gap\": " << r.in_truth_gap << ", \"max_gap_s\": " << JsonNumber(max_gap_s)
+    << ", \"duration_s\": " << JsonNumber(r.duration_s)
+    << ", \"path_length_m\": " << JsonNumber(r.path_length_m) << "},\n";
+  o << "  \"alignment\": {\"mode\": " << JsonString(r.alignment)
+    << ", \"first_s\": " << JsonNumber(r.align_first_s) << ", \"poses\": " << r.alignment_poses
+    << ", \"scale\": " << JsonNumber(S.scale) << ",\n    \"R_truth_est\": [";
+  for (int row = 0; row < 3; ++row) {
+    const Eigen::Vector3d v = S.R_truth_est.row(row).transpose();
+    o << (row ? ", " : "") << JsonArray({v.x(), v.y(), v.z()});
+  }
+  const Eigen::Vector3d& t = S.t_truth_est;
+  o << "], \"t_truth_est_m\": " << JsonArray({t.x(), t.y(), t.z()}) << "},\n";
+  o << "  \"ate\": {\"position_m\": " << JsonStats(r.position_error_m)
+    << ",\n          \"rotation_deg\": " << JsonStats(r.rotation_error_deg) << "},\n";
+  o << "  \"rpe\": [";
+  for (size_t i = 0; i < r.segments.size(); ++i) {
+    const SegmentError& s = r.segments[i];
+    o << (i ? ",\n          " : "") << "{\"length_m\": " << JsonNumber(s.length_m)
+      << ", \"segments\": " << s.segments
+      << ", \"translation_pct\": " << JsonNumber(s.translation_pct)
+      << ", \"rotation_deg_per_100m\": " << JsonNumber(s.rotation_deg_per_100m) << "}";
+  }
+  o << "],\n  \"series\": {\"t\": " << JsonArray(r.t)
+    << ",\n             \"position_error_m\": " << JsonArray(r.position_error_series_m) << "}\n}\n";
+  return o.str();
+}
+
+void AddEvaluateCommand(CLI::App* app) {
+  auto options = std::make_shared<EvaluateOptions>();
+  CLI::App* cmd = app->add_subcommand(
+      "evaluate", "Compare an estimated trajectory with ground truth (TUM files)");
+  cmd->add_option("--truth", options->truth_path, "ground-truth trajectory, TUM format")
+      ->required();
+  cmd->add_option("--estimate", options->estimate_path, "estimated trajectory, TUM format")
+      ->required();
+  cmd->add_option("--align", options->align, "alignment of the estimate: none | se3 | sim3")
+      ->capture_default_str();
+  cmd->add_option("--align-first", options->align_first_s,
+                  "align on the first SECONDS only (0: all poses)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--segment", options->segments_m,
+                  "RPE segment lengths in m, comma separated (e.g. 50,100,200)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--segment-step", options->segment_step_m,
+                  "travel in m between RPE segment starts (0: every pose)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  cmd->add_option("--max-gap", options->max_gap_s,
+                  "largest truth gap in s bridged by interpolation")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--json", options->json_path, "also write the results as JSON to FILE");
+  cmd->callback([options] { Run(*options); });
+}
+
+}  // namespace galio

@@ -1,0 +1,57 @@
+// Reads a galio dataset folder (format in README.md, "Dataset format"): metadata and IMU up
+// front, LiDAR revolutions one at a time so a long drive never sits in memory whole.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "estimator/common/sensor_data.h"
+
+namespace galio {
+
+struct DatasetOrigin {
+  double latitude = 0, longitude = 0, altitude = 0;  // [deg, deg, m ellipsoidal]
+};
+
+struct DatasetInfo {
+  std::string dir;
+  std::string scene;
+  std::string start_time_utc;
+  Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
+  Eigen::Vector3d gnss_lever_arm_m = Eigen::Vector3d::Zero();
+  std::optional<DatasetOrigin> origin;  // absent for recordings without a declared origin
+  double gravity_mps2 = 9.81;
+};
+
+struct ScanIndexEntry {
+  std::string file;  // relative to lidar/
+  double t_start = 0, t_end = 0;
+};
+
+class DatasetReader {
+ public:
+  // Reads meta.yaml, imu.csv and lidar/index.csv. Throws std::runtime_error naming the file
+  // (and line) for anything missing or malformed.
+  explicit DatasetReader(const std::string& dir);
+
+  const DatasetInfo& info() const { return info_; }
+  const std::vector<ImuSample>& imu() const { return imu_; }
+  const std::vector<ScanIndexEntry>& scans() const { return scans_; }
+  // Loads revolution i with t_start/t_end from the index.
+  LidarScan LoadScan(size_t i) const;
+  std::string Path(const std::string& relative) const;
+
+ private:
+  void ReadMeta();
+  void ReadImu();
+  void ReadIndex();
+
+  DatasetInfo info_;
+  std::vector<ImuSample> imu_;
+  std::vector<ScanIndexEntry> scans_;
+};
+
+}  // namespace galio

@@ -1,0 +1,65 @@
+#include "estimator/evaluation/alignment.h"
+
+#include <stdexcept>
+
+#include "estimator/common/params.h"
+
+namespace galio {
+
+AlignmentMode ParseAlignmentMode(const std::string& name) {
+  if (name == "none") return AlignmentMode::kNone;
+  if (name == "se3") return AlignmentMode::kSe3;
+  if (name == "sim3") return AlignmentMode::kSim3;
+  throw ConfigError("unknown alignment '" + name + "' (expected none, se3 or sim3)");
+}
+
+const char* AlignmentModeName(AlignmentMode mode) {
+  switch (mode) {
+    case AlignmentMode::kNone:
+      return "none";
+    case AlignmentMode::kSe3:
+      return "se3";
+    case AlignmentMode::kSim3:
+      return "sim3";
+  }
+  return "?";
+}
+
+Eigen::Isometry3d Similarity3::Apply(const Eigen::Isometry3d& T_est_body) const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R_truth_est * T_est_body.linear();
+  T.translation() = scale * (R_truth_est * T_est_body.translation()) + t_truth_est;
+  return T;
+}
+
+Similarity3 AlignPositions(const std::vector<Eigen::Vector3d>& truth,
+                           const std::vector<Eigen::Vector3d>& estimate, AlignmentMode mode) {
+  if (truth.size() != estimate.size()) {
+    throw std::invalid_argument("AlignPositions: truth and estimate differ in length");
+  }
+  Similarity3 S;
+  if (mode == AlignmentMode::kNone) return S;
+  const int n = static_cast<int>(truth.size());
+  if (n < 3) {
+    throw std::runtime_error("alignment needs at least 3 associated poses, got " +
+                             std::to_string(n));
+  }
+  Eigen::Matrix3Xd src(3, n), dst(3, n);
+  for (int i = 0; i < n; ++i) {
+    src.col(i) = estimate[i];
+    dst.col(i) = truth[i];
+  }
+  if (mode == AlignmentMode::kSim3) {
+    // Umeyama's scale divides by the estimate's spread; a (near) stationary estimate has none.
+    const double spread = (src.colwise() - src.rowwise().mean()).squaredNorm() / n;
+    if (spread < 1e-12) throw std::runtime_error("sim3 alignment: estimate positions do not move");
+  }
+  const Eigen::Matrix4d T = Eigen::umeyama(src, dst, mode == AlignmentMode::kSim3);
+  // umeyama returns [s R, t]; the columns of s R have norm s.
+  S.scale = mode == AlignmentMode::kSim3 ? T.block<3, 1>(0, 0).norm() : 1.0;
+  S.R_truth_est = T.block<3, 3>(0, 0) / S.scale;
+  S.t_truth_est = T.block<3, 1>(0, 3);
+  return S;
+}
+
+}  // namespace galio
