@@ -1,0 +1,80 @@
+// Motion compensation ("de-skew") of one LiDAR revolution: every point is moved from the
+// LiDAR pose at its own firing time into the IMU frame at one reference time, using the body
+// motion over the revolution.
+//
+// Two motion models, so they can be compared:
+//  - spline (default): the cumulative cubic B-spline in SE(3) (estimator/spline/se3_spline.h)
+//    whose control poses are body poses sampled every knot_spacing_s across the revolution
+//    (from IMU propagation anchored at the last optimised state). It follows turning and
+//    accelerating motion, as in the paper's continuous-time mapping section.
+//  - constant_velocity: one body-frame twist for the whole revolution (LOAM's assumption).
+// Evaluating the spline per point would cost ~0.3 us; instead the motion is tabulated at
+// table_size instants over the revolution and interpolated per point (error far below a
+// millimetre at vehicle speeds), so de-skewing a whole revolution costs ~1 ms.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "estimator/common/sensor_data.h"
+#include "estimator/common/stamped_pose.h"
+
+namespace galio {
+
+struct DeskewConfig {
+  std::string method = "spline";  // spline | constant_velocity | none
+  double knot_spacing_s = 0.02;   // spline knot spacing [s]
+  int table_size = 256;           // motion samples tabulated over one revolution
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.String("method", &method, {"spline", "constant_velocity", "none"}, "motion model");
+    v.Double("knot_spacing_s", &knot_spacing_s, "s", 0.002, 0.1, "spline knot spacing");
+    v.Int("table_size", &table_size, "", 8, 4096, "motion samples per revolution");
+  }
+};
+
+// The body motion over a time interval.
+class ScanMotion {
+ public:
+  // Spline through body poses (T_world_imu) at increasing times covering the interval with at
+  // least one knot to spare on each side; poses must be at uniform spacing `dt`.
+  static ScanMotion FromSplinePoses(const Trajectory& poses, double t_begin, double t_end,
+                                    int table_size);
+  // Constant body-frame twist through T_world_imu(t_ref) fitted to the motion between two
+  // poses (a previous state and the prediction at t_ref).
+  static ScanMotion ConstantVelocity(const StampedPose& previous, const StampedPose& reference,
+                                     double t_begin, double t_end, int table_size);
+  // No motion: every point at the reference pose.
+  static ScanMotion Static(const Eigen::Isometry3d& T_world_imu, double t_begin, double t_end);
+
+  // T_world_imu at time t within [t_begin, t_end] (clamped), interpolated from the table.
+  Eigen::Isometry3d Pose(double t) const;
+  double t_begin() const { return t_begin_; }
+  double t_end() const { return t_end_; }
+
+ private:
+  double t_begin_ = 0, t_end_ = 0;
+  std::vector<Eigen::Quaterniond> rotations_;
+  std::vector<Eigen::Vector3d> translations_;
+};
+
+// Maps LiDAR-frame points fired at scan.t_start + point.time into the IMU frame at t_ref.
+class Deskewer {
+ public:
+  Deskewer(const Eigen::Isometry3d& T_imu_lidar) : T_imu_lidar_(T_imu_lidar) {}
+
+  // One point: p_lidar fired at absolute time t.
+  Eigen::Vector3d ToReference(const ScanMotion& motion, const Eigen::Isometry3d& T_ref_world,
+                              const Eigen::Vector3f& p_lidar, double t) const;
+
+  // The whole scan, in place: x, y, z become IMU-frame coordinates at t_ref.
+  void Apply(const ScanMotion& motion, double t_ref, LidarScan* scan) const;
+
+ private:
+  Eigen::Isometry3d T_imu_lidar_;
+};
+
+}  // namespace galio
