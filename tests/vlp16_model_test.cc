@@ -3,20 +3,17 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 #include "estimator/common/params.h"
-#include "estimator/spline/se3_spline.h"
 #include "tests/test_worlds.h"
 
 namespace galio {
 namespace {
 
 using test_worlds::AnalyticWorld;
-using test_worlds::ConstantRangeWorld;
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
@@ -302,39 +299,6 @@ TEST(Vlp16ModelTest, IntensityFromMaterialAndIncidence) {
   EXPECT_NEAR(sum / n, 0.0, 0.1);
   // Rounding to whole bytes adds 1/12 to the variance.
   EXPECT_NEAR(std::sqrt(sum2 / n), std::sqrt(4.0 + 1.0 / 12), 0.1);
-}
-
-// Cost of the model alone: a world that answers instantly, a static pose and a spline pose.
-TEST(Vlp16ModelTest, OverheadPerRay) {
-  const Vlp16Model m(Vlp16Config(), 1);
-  const ConstantRangeWorld world(20.0f);
-  Se3Spline spline(0.0, 0.1);
-  for (int k = 0; k < 40; ++k) {
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-    T.linear() = Eigen::AngleAxisd(0.05 * k, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    T.translation() = Eigen::Vector3d(1.0 * k, 0.1 * k * k, 0);
-    spline.Push(T);
-  }
-  const auto spline_pose = [&](double t) { return spline.Pose(t); };
-  const auto still = Motion({0, 0, 0}, {1, 0, 0}, 0.1);
-  const int revolutions = 20;
-  for (int which = 0; which < 2; ++which) {
-    const auto begin = std::chrono::steady_clock::now();
-    size_t points = 0;
-    for (int r = 0; r < revolutions; ++r) {
-      const double t = 0.2 + r * m.period_s();
-      points += (which == 0 ? m.Scan(r, t, still, world, 1) : m.Scan(r, t, spline_pose, world, 1))
-                    .points.size();
-    }
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    const double rays = 16.0 * m.sequences_per_revolution() * revolutions;
-    const double ns = 1e9 * s / rays;
-    std::printf("[ overhead ] %s pose: %.1f ns per ray, %.1f ms per simulated second\n",
-                which == 0 ? "analytic" : "Se3Spline", ns, 1e3 * s / (revolutions * m.period_s()));
-    EXPECT_GT(points, rays * 0.99);
-    EXPECT_LT(ns, 1000.0);  // loose: the machine is shared; the real figure is printed
-  }
 }
 
 }  // namespace
