@@ -17,6 +17,7 @@ packages=(
   libgtest-dev           # unit tests
   libpcap-dev            # reading and writing VLP-16 pcap captures
   libpng-dev             # writing the PNG figures
+  time                   # peak memory in the benchmarks (/usr/bin/time -v)
 )
 
 missing=()

@@ -1,8 +1,5 @@
 #include "sim/dataset_writer.h"
 
-#include <unistd.h>
-
-#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <vector>
@@ -11,7 +8,6 @@
 #include "drivers/files/tum_io.h"
 
 namespace galio {
-namespace fs = std::filesystem;
 namespace {
 
 FILE* OpenOrThrow(const std::string& path, const char* mode) {
@@ -37,30 +33,9 @@ std::string SixDigits(int index) {
 }  // namespace
 
 DatasetWriter::DatasetWriter(const std::string& out_dir, bool overwrite, bool kitti)
-    : out_dir_(out_dir), overwrite_(overwrite), kitti_(kitti) {
-  if (out_dir.empty()) throw std::runtime_error("no output directory given");
-  std::error_code ec;
-  if (fs::exists(out_dir, ec)) {
-    if (!fs::is_directory(out_dir, ec)) {
-      throw std::runtime_error("output '" + out_dir + "' exists and is not a directory");
-    }
-    if (!overwrite && !fs::is_empty(out_dir, ec)) {
-      throw std::runtime_error("output directory '" + out_dir +
-                               "' is not empty (pass --overwrite to replace it)");
-    }
-  }
-  const fs::path target = fs::absolute(out_dir).lexically_normal();
-  const fs::path parent = target.parent_path();
-  fs::create_directories(parent, ec);
-  staging_dir_ = (parent / (target.filename().string() + ".partial-" +
-                            std::to_string(static_cast<long>(::getpid()))))
-                     .string();
-  fs::remove_all(staging_dir_, ec);
-  if (!fs::create_directories(fs::path(staging_dir_) / "lidar", ec) || ec) {
-    throw std::runtime_error("cannot create output directory '" + out_dir +
-                             "': " + (ec ? ec.message() : std::string("permission denied")));
-  }
-  if (kitti_) fs::create_directories(fs::path(staging_dir_) / "kitti" / "velodyne");
+    : staging_(out_dir, overwrite), kitti_(kitti) {
+  staging_.CreateSubdirectory("lidar");
+  if (kitti_) staging_.CreateSubdirectory("kitti/velodyne");
 
   imu_ = OpenOrThrow(StagedPath("imu.csv"), "w");
   std::fprintf(imu_, "t,wx,wy,wz,ax,ay,az\n");
@@ -74,14 +49,10 @@ DatasetWriter::~DatasetWriter() {
   for (FILE* f : {imu_, nmea_, lidar_index_, kitti_times_}) {
     if (f) std::fclose(f);
   }
-  if (!committed_) {
-    std::error_code ec;
-    fs::remove_all(staging_dir_, ec);
-  }
 }
 
 std::string DatasetWriter::StagedPath(const std::string& relative) const {
-  return (fs::path(staging_dir_) / relative).string();
+  return staging_.Path(relative);
 }
 
 void DatasetWriter::AddImu(const ImuSample& s) {
@@ -138,17 +109,7 @@ void DatasetWriter::CloseStreams() {
 
 void DatasetWriter::Commit() {
   CloseStreams();
-  std::error_code ec;
-  const std::string old_dir = staging_dir_ + ".old";
-  if (fs::exists(out_dir_, ec)) {
-    // Only an empty folder or an explicit --overwrite gets here (checked at construction).
-    fs::rename(out_dir_, old_dir, ec);
-    if (ec) throw std::runtime_error("cannot replace '" + out_dir_ + "': " + ec.message());
-  }
-  fs::rename(staging_dir_, out_dir_, ec);
-  if (ec) throw std::runtime_error("cannot move dataset to '" + out_dir_ + "': " + ec.message());
-  committed_ = true;
-  fs::remove_all(old_dir, ec);
+  staging_.Commit();
 }
 
 }  // namespace galio

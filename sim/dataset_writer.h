@@ -10,6 +10,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "estimator/common/sensor_data.h"
+#include "drivers/files/staged_directory.h"
 #include "estimator/common/stamped_pose.h"
 
 namespace galio {
@@ -40,11 +41,8 @@ class DatasetWriter {
  private:
   void CloseStreams();
 
-  std::string out_dir_;
-  std::string staging_dir_;
-  bool overwrite_;
+  StagedDirectory staging_;
   bool kitti_;
-  bool committed_ = false;
   FILE* imu_ = nullptr;
   FILE* nmea_ = nullptr;
   FILE* lidar_index_ = nullptr;

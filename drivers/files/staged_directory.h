@@ -1,0 +1,33 @@
+// An output folder that appears whole or not at all: files are written into a staging folder
+// beside the target and moved into place by Commit(). Without `overwrite` an existing
+// non-empty target is an error, so nothing a user has is replaced by accident.
+#pragma once
+
+#include <string>
+
+namespace galio {
+
+class StagedDirectory {
+ public:
+  // Throws std::runtime_error naming the folder when the target cannot be used or the
+  // staging folder cannot be created.
+  StagedDirectory(const std::string& target, bool overwrite);
+  ~StagedDirectory();  // removes the staging folder unless committed
+  StagedDirectory(const StagedDirectory&) = delete;
+  StagedDirectory& operator=(const StagedDirectory&) = delete;
+
+  // Path of `relative` inside the staging folder; CreateSubdirectory makes folders in it.
+  std::string Path(const std::string& relative) const;
+  void CreateSubdirectory(const std::string& relative) const;
+  const std::string& target() const { return target_; }
+
+  // Moves the staging folder to the target (replacing it when overwriting).
+  void Commit();
+
+ private:
+  std::string target_;
+  std::string staging_;
+  bool committed_ = false;
+};
+
+}  // namespace galio

@@ -1,0 +1,131 @@
+#include "estimator/window/sliding_window.h"
+
+#include <cmath>
+
+#include <ceres/ceres.h>
+
+#include <Eigen/Eigenvalues>
+
+#include "estimator/factors/imu_preintegration_factor.h"
+#include "estimator/factors/pose_manifold.h"
+#include "estimator/factors/pose_prior_factor.h"
+
+namespace galio {
+
+struct SlidingWindow::State {
+  double t = 0;
+  double pose[7];
+  double speed_bias[9];
+  std::optional<PreintegratedImu> imu;  // from the previous state
+  std::optional<Eigen::Isometry3d> lidar_pose;
+  Eigen::Matrix<double, 6, 6> lidar_sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
+};
+
+SlidingWindow::SlidingWindow(const WindowConfig& config, const ImuNoiseConfig& noise)
+    : config_(config), noise_(noise) {}
+
+SlidingWindow::~SlidingWindow() = default;
+
+Eigen::Matrix<double, 6, 6> SlidingWindow::LidarSqrtInformation(
+    const Eigen::Matrix<double, 6, 6>& info) const {
+  // Scale, then cap each eigenvalue so no direction is trusted beyond the floors: thousands
+  // of matched points share the map's and the de-skew's errors, so J^T J is overconfident.
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(
+      0.5 * config_.lidar_information_scale * (info + info.transpose()));
+  const double max_t = 1.0 / std::pow(config_.lidar_min_translation_sigma_m, 2);
+  const double max_r = 1.0 / std::pow(config_.lidar_min_rotation_sigma_deg * M_PI / 180.0, 2);
+  Eigen::Matrix<double, 6, 1> values = eig.eigenvalues();
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::Matrix<double, 6, 1> u = eig.eigenvectors().col(i);
+    // Mixed directions get the cap of the part they mostly move.
+    const double cap = u.head<3>().squaredNorm() >= 0.5 ? max_t : max_r;
+    values[i] = std::min(std::max(values[i], 0.0), cap);
+  }
+  return values.cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
+}
+
+void SlidingWindow::Add(const NavState& initial, std::optional<PreintegratedImu> imu,
+                        const std::optional<Eigen::Isometry3d>& lidar_pose,
+                        const Eigen::Matrix<double, 6, 6>& information) {
+  auto s = std::make_unique<State>();
+  s->t = initial.t;
+  NavStateToBlocks(initial, s->pose, s->speed_bias);
+  s->imu = std::move(imu);
+  s->lidar_pose = lidar_pose;
+  if (lidar_pose) s->lidar_sqrt_info = LidarSqrtInformation(information);
+  states_.push_back(std::move(s));
+  while (states_.size() > static_cast<size_t>(config_.size)) {
+    states_.pop_front();
+    states_.front()->imu.reset();  // its predecessor left: the oldest state is the anchor
+  }
+}
+
+bool SlidingWindow::Optimize() {
+  if (states_.size() < 2) return true;
+  // Re-integrate where the bias estimate left the linearisation point far behind.
+  for (size_t i = 1; i < states_.size(); ++i) {
+    State& prev = *states_[i - 1];
+    State& s = *states_[i];
+    if (!s.imu) continue;
+    const Eigen::Vector3d bg(prev.speed_bias + 3), ba(prev.speed_bias + 6);
+    if ((bg - s.imu->gyro_bias_lin()).norm() > config_.repropagate_gyro_bias ||
+        (ba - s.imu->accel_bias_lin()).norm() > config_.repropagate_accel_bias) {
+      s.imu->Repropagate(bg, ba);
+    }
+  }
+
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  PoseManifold manifold;
+  for (auto& s : states_) {
+    problem.AddParameterBlock(s->pose, kPoseSize, &manifold);
+    problem.AddParameterBlock(s->speed_bias, 9);
+  }
+  problem.SetParameterBlockConstant(states_.front()->pose);
+  problem.SetParameterBlockConstant(states_.front()->speed_bias);
+  for (size_t i = 0; i < states_.size(); ++i) {
+    State& s = *states_[i];
+    if (s.lidar_pose && i > 0) {
+      problem.AddResidualBlock(PosePriorFactor::Create(*s.lidar_pose, s.lidar_sqrt_info),
+                               new ceres::HuberLoss(3.0), s.pose);
+    }
+    if (s.imu && i > 0) {
+      State& prev = *states_[i - 1];
+      problem.AddResidualBlock(ImuPreintegrationFactor::Create(*s.imu), nullptr, prev.pose,
+                               prev.speed_bias, s.pose, s.speed_bias);
+    }
+  }
+  // Keep a copy so a failed solve changes nothing.
+  std::vector<std::array<double, 16>> backup;
+  for (auto& s : states_) {
+    std::array<double, 16> b;
+    std::copy(s->pose, s->pose + 7, b.begin());
+    std::copy(s->speed_bias, s->speed_bias + 9, b.begin() + 7);
+    backup.push_back(b);
+  }
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_SCHUR;
+  options.max_num_iterations = config_.max_iterations;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  if (!summary.IsSolutionUsable()) {
+    for (size_t i = 0; i < states_.size(); ++i) {
+      std::copy(backup[i].begin(), backup[i].begin() + 7, states_[i]->pose);
+      std::copy(backup[i].begin() + 7, backup[i].end(), states_[i]->speed_bias);
+    }
+    return false;
+  }
+  return true;
+}
+
+NavState SlidingWindow::at(size_t i) const {
+  const State& s = *states_.at(i);
+  return NavStateFromBlocks(s.t, s.pose, s.speed_bias);
+}
+
+NavState SlidingWindow::newest() const { return at(states_.size() - 1); }
+
+}  // namespace galio
