@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/estimate_command.h"
 #include "apps/evaluate_command.h"
 #include "apps/simulate_command.h"
 #include "estimator/common/params.h"
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   CLI::App app{"galio: GPS-aided LiDAR-inertial state estimation and map building"};
   app.require_subcommand(1);
   galio::AddSimulateCommand(&app);
+  galio::AddEstimateCommand(&app);
   galio::AddEvaluateCommand(&app);
   try {
     app.parse(argc, argv);

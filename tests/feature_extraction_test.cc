@@ -58,7 +58,7 @@ TEST(FeatureExtractionTest, EdgesOnEdgesSurfacesOnSurfacesAsMeasured) {
   const Pose pose = Motion(0, 0);
   const LidarScan scan = Simulate(yard, pose, 31);
   FeatureExtractor extractor{FeatureExtractionConfig()};
-  const FeatureCloud cloud = extractor.Extract(scan);
+  const ScanFeatures cloud = extractor.Extract(scan);
   const Eigen::Isometry3d T = pose(0);
 
   ASSERT_GT(cloud.edges.size(), 30u);
@@ -134,7 +134,7 @@ TEST(FeatureExtractionTest, MovingSensorFeaturesMatchTheirFiringTimes) {
   const Yard yard;
   const Pose pose = Motion(10, 0.5);
   const LidarScan scan = Simulate(yard, pose, 32);
-  const FeatureCloud cloud = FeatureExtractor(FeatureExtractionConfig()).Extract(scan);
+  const ScanFeatures cloud = FeatureExtractor(FeatureExtractionConfig()).Extract(scan);
   ASSERT_GT(cloud.edges.size(), 30u);
   for (const FeaturePoint& f : cloud.edges) {
     const Eigen::Vector3d p = pose(f.time) * f.p.cast<double>();
@@ -158,7 +158,7 @@ TEST(FeatureExtractionTest, OccludedBoundaryPointsAreNotEdges) {
   const LidarScan scan = Simulate(yard, pose, 33);
   const auto wall_interior_edges = [&](const FeatureExtractionConfig& config, int* occluded) {
     FeatureExtractor extractor(config);
-    const FeatureCloud cloud = extractor.Extract(scan);
+    const ScanFeatures cloud = extractor.Extract(scan);
     *occluded = 0;
     for (size_t i = 0; i < extractor.flags().size(); ++i) {
       if (!(extractor.flags()[i] & point_flags::kOccluded)) continue;
@@ -196,7 +196,7 @@ TEST_P(FeatureSpreadTest, FeaturesSpreadOverSectorsWithinTheCaps) {
   config.selection.max_edges_per_sector = GetParam().edges;
   config.selection.max_surfaces_per_sector = GetParam().surfaces;
   FeatureExtractor extractor(config);
-  const FeatureCloud cloud = extractor.Extract(scan);
+  const ScanFeatures cloud = extractor.Extract(scan);
   const auto columns = Columns(extractor.image());
   const auto column = [&](const FeaturePoint& f) { return columns.at({f.ring, f.time}); };
   const int sectors = config.selection.num_sectors;
@@ -245,7 +245,7 @@ TEST_P(FeatureSpreadTest, FeaturesSpreadOverSectorsWithinTheCaps) {
 INSTANTIATE_TEST_SUITE_P(Caps, FeatureSpreadTest,
                          ::testing::Values(Limits{4, 8}, Limits{1, 2}, Limits{20, 40}));
 
-bool AllFinite(const FeatureCloud& c) {
+bool AllFinite(const ScanFeatures& c) {
   for (const auto* set : {&c.edges, &c.surfaces, &c.surfaces_less_flat, &c.ground}) {
     for (const FeaturePoint& f : *set) {
       if (!f.p.allFinite() || !std::isfinite(f.time) || !std::isfinite(f.curvature)) return false;
@@ -256,7 +256,7 @@ bool AllFinite(const FeatureCloud& c) {
 
 TEST(FeatureExtractionRobustnessTest, EmptyAndTinyScans) {
   FeatureExtractor extractor{FeatureExtractionConfig()};
-  FeatureCloud cloud = extractor.Extract(LidarScan());
+  ScanFeatures cloud = extractor.Extract(LidarScan());
   EXPECT_TRUE(cloud.edges.empty() && cloud.surfaces.empty() && cloud.ground.empty() &&
               cloud.surfaces_less_flat.empty());
   EXPECT_FALSE(cloud.ground_plane.valid);
@@ -294,8 +294,8 @@ TEST(FeatureExtractionRobustnessTest, InvalidPointsAreSkipped) {
     dirty.points.push_back(clean.points[i]);
   }
   FeatureExtractor extractor{FeatureExtractionConfig()};
-  const FeatureCloud a = extractor.Extract(clean);
-  const FeatureCloud b = extractor.Extract(dirty);
+  const ScanFeatures a = extractor.Extract(clean);
+  const ScanFeatures b = extractor.Extract(dirty);
   EXPECT_EQ(b.stats.rejected_points, a.stats.rejected_points + inserted);
   const auto same = [](const std::vector<FeaturePoint>& u, const std::vector<FeaturePoint>& v) {
     bool equal = u.size() == v.size();
@@ -307,7 +307,7 @@ TEST(FeatureExtractionRobustnessTest, InvalidPointsAreSkipped) {
               same(a.surfaces_less_flat, b.surfaces_less_flat));
   EXPECT_TRUE(AllFinite(b));
   // Reusing the extractor gives the same result as a fresh one.
-  const FeatureCloud c = FeatureExtractor(FeatureExtractionConfig()).Extract(clean);
+  const ScanFeatures c = FeatureExtractor(FeatureExtractionConfig()).Extract(clean);
   EXPECT_TRUE(same(a.edges, c.edges) && same(a.surfaces_less_flat, c.surfaces_less_flat));
   EXPECT_EQ(a.ground_plane.normal, c.ground_plane.normal);
 }
@@ -330,7 +330,7 @@ TEST(FeatureExtractionRobustnessTest, GarbageInGivesFiniteOutput) {
     scan.points.push_back(p);
   }
   FeatureExtractor extractor{FeatureExtractionConfig()};
-  const FeatureCloud cloud = extractor.Extract(scan);
+  const ScanFeatures cloud = extractor.Extract(scan);
   EXPECT_TRUE(AllFinite(cloud));
   EXPECT_LE(cloud.edges.size(), 16u * 6 * 4);
   EXPECT_LE(cloud.surfaces.size(), 16u * 6 * 8);

@@ -132,7 +132,7 @@ TEST(GroundSegmentationNoRoadTest, NoPlaneWhenNothingIsAtRoadHeight) {
   const LidarScan scan = model.Scan(
       0, 0.0, [](double) { return Eigen::Isometry3d::Identity(); }, pit, 2);
   FeatureExtractor extractor{FeatureExtractionConfig()};
-  const FeatureCloud cloud = extractor.Extract(scan);
+  const ScanFeatures cloud = extractor.Extract(scan);
   EXPECT_FALSE(cloud.ground_plane.valid);
   EXPECT_TRUE(cloud.ground.empty());
   EXPECT_GT(cloud.surfaces.size(), 100u);

@@ -60,13 +60,13 @@ FeatureExtractor::FeatureExtractor(const FeatureExtractionConfig& config)
   ranked_.reserve(config_.image.num_columns);
 }
 
-FeatureCloud FeatureExtractor::Extract(const LidarScan& scan) {
-  FeatureCloud out;
+ScanFeatures FeatureExtractor::Extract(const LidarScan& scan) {
+  ScanFeatures out;
   Extract(scan, &out);
   return out;
 }
 
-void FeatureExtractor::Extract(const LidarScan& scan, FeatureCloud* out) {
+void FeatureExtractor::Extract(const LidarScan& scan, ScanFeatures* out) {
   using namespace point_flags;
   const Clock::time_point t0 = Clock::now();
   out->Clear();
@@ -148,7 +148,7 @@ bool FeatureExtractor::EdgeLike(int i, int ring_begin, int ring_end) const {
 }
 
 void FeatureExtractor::SelectSector(int b, int e, int ring_begin, int ring_end,
-                                    uint8_t edge_excluded, FeatureCloud* out) {
+                                    uint8_t edge_excluded, ScanFeatures* out) {
   using namespace point_flags;
   constexpr uint8_t kNever = kGround | kNearGround | kOccluded | kBeamParallel | kPicked;
   const FeatureSelectionConfig& sel = config_.selection;

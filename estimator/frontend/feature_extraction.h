@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "estimator/common/sensor_data.h"
-#include "estimator/frontend/feature_cloud.h"
+#include "estimator/frontend/scan_features.h"
 #include "estimator/frontend/ground_segmentation.h"
 #include "estimator/frontend/range_image.h"
 #include "estimator/frontend/smoothness.h"
@@ -96,8 +96,8 @@ class FeatureExtractor {
 
   // Replaces *out by the features of `scan` (points in firing order, as LidarScan says).
   // Throws std::runtime_error for a point whose ring the configured sensor does not have.
-  void Extract(const LidarScan& scan, FeatureCloud* out);
-  FeatureCloud Extract(const LidarScan& scan);
+  void Extract(const LidarScan& scan, ScanFeatures* out);
+  ScanFeatures Extract(const LidarScan& scan);
 
   // The last scan's intermediate results, for diagnostics and tests: the range image, and
   // per image point its point_flags bits and signed smoothness (smoothness.h; 0 where
@@ -120,7 +120,7 @@ class FeatureExtractor {
   // Picks the features of points()[b, e), one sector of one ring.
   // The ring's points are points()[ring_begin, ring_end).
   void SelectSector(int b, int e, int ring_begin, int ring_end, uint8_t edge_excluded,
-                    FeatureCloud* out);
+                    ScanFeatures* out);
   // Picks up to max_picks of ranked_ in ascending key order, skipping blocked returns, and
   // appends them to *out; earlier_picks were made before in this sector. Returns the count.
   int PickLowest(int max_picks, int earlier_picks, int ring_begin, int ring_end,

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "estimator/frontend/feature_cloud.h"
+#include "estimator/frontend/scan_features.h"
 
 namespace galio {
 

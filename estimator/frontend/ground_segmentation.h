@@ -14,7 +14,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "estimator/frontend/feature_cloud.h"
+#include "estimator/frontend/scan_features.h"
 #include "estimator/frontend/ground_plane_fit.h"
 #include "estimator/frontend/range_image.h"
 

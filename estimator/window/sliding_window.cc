@@ -9,6 +9,7 @@
 #include "estimator/factors/imu_preintegration_factor.h"
 #include "estimator/factors/pose_manifold.h"
 #include "estimator/factors/pose_prior_factor.h"
+#include "estimator/factors/speed_bias_prior_factor.h"
 
 namespace galio {
 
@@ -83,7 +84,15 @@ bool SlidingWindow::Optimize() {
     problem.AddParameterBlock(s->speed_bias, 9);
   }
   problem.SetParameterBlockConstant(states_.front()->pose);
-  problem.SetParameterBlockConstant(states_.front()->speed_bias);
+  {
+    SpeedBiasPriorFactor::Vector9d mean, sigma;
+    mean = Eigen::Map<const SpeedBiasPriorFactor::Vector9d>(states_.front()->speed_bias);
+    sigma << Eigen::Vector3d::Constant(config_.prior_velocity_sigma_mps),
+        Eigen::Vector3d::Constant(config_.prior_gyro_bias_sigma),
+        Eigen::Vector3d::Constant(config_.prior_accel_bias_sigma);
+    problem.AddResidualBlock(SpeedBiasPriorFactor::Create(mean, sigma), nullptr,
+                             states_.front()->speed_bias);
+  }
   for (size_t i = 0; i < states_.size(); ++i) {
     State& s = *states_[i];
     if (s.lidar_pose && i > 0) {

@@ -2,7 +2,9 @@
 // over IMU preintegration factors between consecutive states and the LiDAR registration of
 // each scan (a pose constraint weighted by the registration's own information), so that where
 // the LiDAR constrains a direction poorly (open harbor, a truck filling the view) the IMU
-// carries it. The oldest state is held fixed: a fixed prior for what leaves the window.
+// carries it. What leaves the window is kept as a prior on the new oldest state: its pose is
+// held fixed, its velocity and biases get a Gaussian prior at their last estimate (so the
+// biases keep being estimated as the window slides).
 #pragma once
 
 #include <deque>
@@ -24,6 +26,9 @@ struct WindowConfig {
   double lidar_information_scale = 0.05;  // registration points are not independent [-]
   double lidar_min_translation_sigma_m = 0.01;  // no LiDAR pose is trusted more than this [m]
   double lidar_min_rotation_sigma_deg = 0.05;   // nor more than this [deg]
+  double prior_velocity_sigma_mps = 0.05;   // anchor state's velocity prior [m/s]
+  double prior_gyro_bias_sigma = 2e-3;      // anchor state's gyro bias prior [rad/s]
+  double prior_accel_bias_sigma = 0.2;      // anchor state's accel bias prior [m/s^2]
   double repropagate_gyro_bias = 2e-3;   // re-integrate when the bias moved this far [rad/s]
   double repropagate_accel_bias = 0.05;  // [m/s^2]
 
@@ -37,6 +42,12 @@ struct WindowConfig {
              "floor of the LiDAR pose translation sigma");
     v.Double("lidar_min_rotation_sigma_deg", &lidar_min_rotation_sigma_deg, "deg", 1e-5, 10,
              "floor of the LiDAR pose rotation sigma");
+    v.Double("prior_velocity_sigma_mps", &prior_velocity_sigma_mps, "m/s", 1e-6, 100,
+             "velocity prior sigma of the window's oldest state");
+    v.Double("prior_gyro_bias_sigma", &prior_gyro_bias_sigma, "rad/s", 1e-8, 1,
+             "gyro bias prior sigma of the window's oldest state");
+    v.Double("prior_accel_bias_sigma", &prior_accel_bias_sigma, "m/s^2", 1e-8, 10,
+             "accel bias prior sigma of the window's oldest state");
     v.Double("repropagate_gyro_bias", &repropagate_gyro_bias, "rad/s", 0, 1,
              "gyro bias change that triggers re-integration");
     v.Double("repropagate_accel_bias", &repropagate_accel_bias, "m/s^2", 0, 10,
@@ -56,7 +67,7 @@ class SlidingWindow {
            const std::optional<Eigen::Isometry3d>& lidar_pose,
            const Eigen::Matrix<double, 6, 6>& information);
 
-  // Optimises every state but the oldest. Returns false when the solver failed (the states
+  // Optimises every state but the oldest's pose. Returns false when the solver failed (the states
   // keep their previous values).
   bool Optimize();
 

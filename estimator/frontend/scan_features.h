@@ -38,7 +38,7 @@ struct FrontendStats {
   double total_ms = 0;        // whole extraction [ms]
 };
 
-struct FeatureCloud {
+struct ScanFeatures {
   double t_start = 0;  // [s] dataset time of the scan's first firing: FeaturePoint::time is
                        // relative to this
   double t_end = 0;    // [s] dataset time of the scan's last firing

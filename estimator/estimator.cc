@@ -1,0 +1,240 @@
+#include "estimator/estimator.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "estimator/geometry/so3.h"
+#include "estimator/imu/imu_preintegration.h"
+#include "estimator/initialization/gravity_alignment.h"
+
+namespace galio {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::milli>(b - a).count();
+}
+
+// Moves along a constant body-frame twist (v_body, omega) from T for dt seconds.
+Eigen::Isometry3d Extrapolate(const Eigen::Isometry3d& T, const Vector6d& twist, double dt) {
+  return T * ToIsometry(ExpSE3(twist * dt));
+}
+
+// Body-frame twist per second that takes `from` to `to`.
+Vector6d TwistBetween(const NavState& from, const NavState& to) {
+  const double dt = to.t - from.t;
+  if (dt <= 0) return Vector6d::Zero();
+  return LogSE3((from.T_world_imu.inverse() * to.T_world_imu).matrix()) / dt;
+}
+
+// Moving start: LiDAR-only scans before the IMU takes over (velocity comes from them).
+constexpr int kBootstrapScans = 3;
+
+}  // namespace
+
+const char* EstimatorStatusName(EstimatorStatus s) {
+  switch (s) {
+    case EstimatorStatus::kInitializing: return "initializing";
+    case EstimatorStatus::kTracking: return "tracking";
+    case EstimatorStatus::kDegenerate: return "degenerate";
+    case EstimatorStatus::kRegistrationFailed: return "registration_failed";
+  }
+  return "unknown";
+}
+
+Estimator::Estimator(const EstimatorConfig& config, const Eigen::Isometry3d& T_imu_lidar)
+    : config_(config),
+      T_imu_lidar_(T_imu_lidar),
+      extractor_(config.features),
+      deskewer_(T_imu_lidar),
+      registration_(config.registration),
+      propagator_(config.imu),
+      map_(config.map),
+      window_(config.window, config.imu) {}
+
+void Estimator::AddImu(const ImuSample& sample) {
+  if (!imu_.empty() && sample.t <= imu_.back().t) return;  // duplicates or reordering
+  imu_.push_back(sample);
+}
+
+std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
+  const auto t0 = Clock::now();
+  ScanEstimate out;
+  out.t = scan.t_end;
+  if (!initialized_) {
+    if (!Initialize(scan, &out)) return std::nullopt;
+    out.total_ms = Ms(t0, Clock::now());
+    return out;
+  }
+  // 1. Front end on the raw scan.
+  ScanFeatures features;
+  extractor_.Extract(scan, &features);
+  const auto t_frontend = Clock::now();
+
+  // 2. Predict, de-skew along the predicted motion.
+  NavState predicted;
+  const ScanMotion motion = PredictMotion(scan, &predicted);
+  FeatureCloud registration_set, map_set;
+  DeskewFeatures(features, motion, scan.t_end, &registration_set, &map_set);
+
+  // 3. Register against the local map.
+  const ScanToMapResult reg = registration_.Register(registration_set, predicted.T_world_imu, map_);
+  const auto t_registered = Clock::now();
+
+  // 4. Sliding window (IMU + LiDAR), or LiDAR alone.
+  NavState next = predicted;
+  const bool fuse = config_.use_imu && bootstrap_scans_ == 0;
+  if (fuse) {
+    PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
+                                               state_.gyro_bias, state_.accel_bias);
+    window_.Add(predicted, std::move(imu),
+                reg.success ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
+                reg.information);
+    window_.Optimize();
+    next = window_.newest();
+  } else {
+    if (reg.success) next.T_world_imu = reg.T_world_imu;
+    next.v_world = (next.T_world_imu.translation() - state_.T_world_imu.translation()) /
+                   (scan.t_end - state_.t);
+    if (config_.use_imu && --bootstrap_scans_ == 0) {
+      // The IMU takes over with the LiDAR's velocity.
+      window_.Add(next, std::nullopt, std::nullopt, Eigen::Matrix<double, 6, 6>::Zero());
+    }
+  }
+  next.t = scan.t_end;
+  previous_state_ = state_;
+  state_ = next;
+  const auto t_window = Clock::now();
+
+  // 5. Map.
+  if (reg.success) UpdateMap(map_set, state_.T_world_imu);
+  TrimImu();
+
+  out.state = state_;
+  out.status = !reg.success                ? EstimatorStatus::kRegistrationFailed
+               : reg.degeneracy.degenerate ? EstimatorStatus::kDegenerate
+                                           : EstimatorStatus::kTracking;
+  out.edges = static_cast<int>(registration_set.edges.size());
+  out.surfaces = static_cast<int>(registration_set.surfaces.size());
+  out.ground = static_cast<int>(registration_set.ground.size());
+  for (int c : reg.correspondences) out.correspondences += c;
+  out.frontend_ms = Ms(t0, t_frontend);
+  out.registration_ms = Ms(t_frontend, t_registered);
+  out.window_ms = Ms(t_registered, t_window);
+  out.total_ms = Ms(t0, Clock::now());
+  return out;
+}
+
+bool Estimator::Initialize(const LidarScan& scan, ScanEstimate* out) {
+  state_ = NavState();
+  state_.t = scan.t_end;
+  if (config_.use_imu) {
+    const std::optional<GravityAlignment> a = AlignWithGravity(imu_, scan.t_end, config_.init);
+    if (!a) return false;  // not enough IMU yet
+    state_.T_world_imu.linear() = a->R_world_imu;
+    state_.gyro_bias = a->gyro_bias;
+    out->static_start = a->is_static;
+    if (a->is_static) {
+      window_.Add(state_, std::nullopt, std::nullopt, Eigen::Matrix<double, 6, 6>::Zero());
+    } else {
+      bootstrap_scans_ = kBootstrapScans;
+    }
+  }
+  // The first revolution seeds the map; at rest it needs no de-skew.
+  ScanFeatures features;
+  extractor_.Extract(scan, &features);
+  FeatureCloud registration_set, map_set;
+  DeskewFeatures(features, ScanMotion::Static(state_.T_world_imu, scan.t_start, scan.t_end),
+                 scan.t_end, &registration_set, &map_set);
+  UpdateMap(map_set, state_.T_world_imu);
+  initialized_ = true;
+  out->state = state_;
+  out->status = EstimatorStatus::kInitializing;
+  return true;
+}
+
+ScanMotion Estimator::PredictMotion(const LidarScan& scan, NavState* predicted) const {
+  const bool fuse = config_.use_imu && bootstrap_scans_ == 0;
+  if (!fuse) {
+    // Constant velocity from the last two states (LOAM's model).
+    *predicted = state_;
+    predicted->t = scan.t_end;
+    if (previous_state_) {
+      predicted->T_world_imu = Extrapolate(state_.T_world_imu, TwistBetween(*previous_state_, state_),
+                                           scan.t_end - state_.t);
+    }
+    if (config_.deskew.method == "none" || !previous_state_) {
+      return ScanMotion::Static(predicted->T_world_imu, scan.t_start, scan.t_end);
+    }
+    return ScanMotion::ConstantVelocity({state_.t, state_.T_world_imu},
+                                        {predicted->t, predicted->T_world_imu}, scan.t_start,
+                                        scan.t_end, config_.deskew.table_size);
+  }
+  *predicted = propagator_.Propagate(state_, imu_, scan.t_end);
+  if (config_.deskew.method == "none") {
+    return ScanMotion::Static(predicted->T_world_imu, scan.t_start, scan.t_end);
+  }
+  if (config_.deskew.method == "constant_velocity") {
+    return ScanMotion::ConstantVelocity({state_.t, state_.T_world_imu},
+                                        {predicted->t, predicted->T_world_imu}, scan.t_start,
+                                        scan.t_end, config_.deskew.table_size);
+  }
+  // Spline knots from IMU propagation; beyond the propagated span, the state's own twist.
+  const double dt = config_.deskew.knot_spacing_s;
+  const double t_first = std::min(state_.t, scan.t_start) - 2.0 * dt;
+  const int n = static_cast<int>(std::ceil((scan.t_end + 2.0 * dt - t_first) / dt)) + 1;
+  const Eigen::Vector3d omega = imu_.back().gyro - state_.gyro_bias;
+  Vector6d twist_state, twist_predicted;
+  twist_state << state_.T_world_imu.rotation().transpose() * state_.v_world, omega;
+  twist_predicted << predicted->T_world_imu.rotation().transpose() * predicted->v_world, omega;
+  Trajectory knots;
+  knots.reserve(n);
+  for (int k = 0; k < n; ++k) {
+    const double t = t_first + k * dt;
+    Eigen::Isometry3d T;
+    if (t <= state_.t) {
+      T = Extrapolate(state_.T_world_imu, twist_state, t - state_.t);
+    } else if (t >= scan.t_end) {
+      T = Extrapolate(predicted->T_world_imu, twist_predicted, t - scan.t_end);
+    } else {
+      T = propagator_.Propagate(state_, imu_, t).T_world_imu;
+    }
+    knots.push_back({t, T});
+  }
+  return ScanMotion::FromSplinePoses(knots, scan.t_start, scan.t_end, config_.deskew.table_size);
+}
+
+void Estimator::DeskewFeatures(const ScanFeatures& features, const ScanMotion& motion,
+                               double t_ref, FeatureCloud* for_registration,
+                               FeatureCloud* for_map) const {
+  const Eigen::Isometry3d T_ref_world = motion.Pose(t_ref).inverse();
+  const double t_start = features.t_start;
+  auto convert = [&](const std::vector<FeaturePoint>& in, std::vector<Eigen::Vector3d>* out) {
+    out->clear();
+    out->reserve(in.size());
+    for (const FeaturePoint& f : in) {
+      out->push_back(deskewer_.ToReference(motion, T_ref_world, f.p, t_start + f.time));
+    }
+  };
+  convert(features.edges, &for_registration->edges);
+  convert(features.surfaces, &for_registration->surfaces);
+  convert(features.ground, &for_registration->ground);
+  for_map->edges = for_registration->edges;
+  for_map->ground = for_registration->ground;
+  convert(features.surfaces_less_flat, &for_map->surfaces);
+}
+
+void Estimator::UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu) {
+  map_.InsertScan(features_body, T_world_imu);
+  map_.RemoveFarFrom(T_world_imu.translation());
+}
+
+void Estimator::TrimImu() {
+  // Keep a little history before the state (knots and interpolation reach back there).
+  const double keep_from = state_.t - 1.0;
+  const auto it = std::lower_bound(imu_.begin(), imu_.end(), keep_from,
+                                   [](const ImuSample& s, double t) { return s.t < t; });
+  if (it != imu_.begin()) imu_.erase(imu_.begin(), it);
+}
+
+}  // namespace galio

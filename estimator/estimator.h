@@ -1,0 +1,78 @@
+// The LiDAR-inertial estimator: plain sensor structs in, state and map out.
+//
+// Per revolution (ProcessScan reads like the pipeline):
+//   predict the motion over the scan with the IMU, de-skew the features along it (SE(3)
+//   spline), register them against the local map (Ceres, point-to-line / point-to-plane),
+//   optimise the sliding window (IMU preintegration + registration), update the map.
+// Feed IMU samples first: AddScan needs the IMU up to the scan's last firing.
+#pragma once
+
+#include <deque>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "estimator/common/sensor_data.h"
+#include "estimator/deskew/deskewer.h"
+#include "estimator/estimator_config.h"
+#include "estimator/frontend/scan_features.h"
+#include "estimator/imu/imu_propagator.h"
+#include "estimator/imu/nav_state.h"
+#include "estimator/mapping/voxel_map.h"
+#include "estimator/registration/scan_to_map.h"
+#include "estimator/window/sliding_window.h"
+
+namespace galio {
+
+enum class EstimatorStatus { kInitializing, kTracking, kDegenerate, kRegistrationFailed };
+const char* EstimatorStatusName(EstimatorStatus s);
+
+struct ScanEstimate {
+  double t = 0;  // [s] the scan's last firing: the state's time
+  NavState state;
+  EstimatorStatus status = EstimatorStatus::kInitializing;
+  bool static_start = false;       // initialised from a static IMU window
+  int edges = 0, surfaces = 0, ground = 0;  // features used
+  int correspondences = 0;
+  double frontend_ms = 0, registration_ms = 0, window_ms = 0, total_ms = 0;
+};
+
+class Estimator {
+ public:
+  Estimator(const EstimatorConfig& config, const Eigen::Isometry3d& T_imu_lidar);
+
+  void AddImu(const ImuSample& sample);
+  // Processes one revolution; nullopt while the estimator cannot initialise yet.
+  std::optional<ScanEstimate> AddScan(const LidarScan& scan);
+
+  bool initialized() const { return initialized_; }
+  const NavState& state() const { return state_; }
+  const VoxelMap& map() const { return map_; }
+
+ private:
+  bool Initialize(const LidarScan& scan, ScanEstimate* out);
+  // Body motion over [scan.t_start, scan.t_end] and the predicted state at scan.t_end.
+  ScanMotion PredictMotion(const LidarScan& scan, NavState* predicted) const;
+  // Features in the IMU frame at scan.t_end: for registration, and the denser set for the map.
+  void DeskewFeatures(const ScanFeatures& features, const ScanMotion& motion, double t_ref,
+                      FeatureCloud* for_registration, FeatureCloud* for_map) const;
+  void UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu);
+  void TrimImu();
+
+  EstimatorConfig config_;
+  Eigen::Isometry3d T_imu_lidar_;
+  FeatureExtractor extractor_;
+  Deskewer deskewer_;
+  ScanToMap registration_;
+  ImuPropagator propagator_;
+  VoxelMap map_;
+  SlidingWindow window_;
+  std::vector<ImuSample> imu_;  // recent samples, sorted by time
+  bool initialized_ = false;
+  NavState state_;
+  std::optional<NavState> previous_state_;  // the state one scan earlier (velocity, CV model)
+  int bootstrap_scans_ = 0;  // moving start: scans run LiDAR-only until velocity is known
+};
+
+}  // namespace galio

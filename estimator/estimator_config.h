@@ -1,0 +1,40 @@
+// Every parameter of the LiDAR-inertial estimator, grouped by module. The app loads them from
+// YAML (`galio estimate --config FILE`) and `--set key=value`; `--print-config` lists them.
+#pragma once
+
+#include <string>
+
+#include "estimator/deskew/deskewer.h"
+#include "estimator/frontend/feature_extraction.h"
+#include "estimator/imu/imu_noise.h"
+#include "estimator/initialization/gravity_alignment.h"
+#include "estimator/mapping/voxel_map.h"
+#include "estimator/registration/scan_to_map.h"
+#include "estimator/window/sliding_window.h"
+
+namespace galio {
+
+struct EstimatorConfig {
+  bool use_imu = true;  // false: LiDAR-only odometry (constant-velocity prediction), for comparison
+  ImuNoiseConfig imu;
+  InitializationConfig init;
+  FeatureExtractionConfig features;
+  DeskewConfig deskew;
+  ScanToMapConfig registration;
+  VoxelMapConfig map;
+  WindowConfig window;
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.Bool("use_imu", &use_imu, "fuse the IMU (false: LiDAR-only odometry)");
+    v.Group("imu", &imu);
+    v.Group("init", &init);
+    v.Group("features", &features);
+    v.Group("deskew", &deskew);
+    v.Group("registration", &registration);
+    v.Group("map", &map);
+    v.Group("window", &window);
+  }
+};
+
+}  // namespace galio

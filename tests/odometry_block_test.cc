@@ -1,0 +1,91 @@
+// End to end on a short `block` drive: simulate, run LiDAR-inertial odometry, compare with the
+// ground truth.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "drivers/dataset/dataset_reader.h"
+#include "drivers/files/tum_io.h"
+#include "estimator/estimator.h"
+#include "estimator/evaluation/trajectory_metrics.h"
+#include "sim/simulation.h"
+
+namespace galio {
+namespace {
+namespace fs = std::filesystem;
+
+class OdometryBlockTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("galio_odom_" + std::to_string(::getpid())));
+    SimulationRequest request;
+    request.scene = "block";
+    request.seed = 4;
+    request.duration_s = 40;  // 3 s static start, then ~100 m around the block
+    request.render = false;
+    request.out_dir = (*dir_ / "data").string();
+    request.threads = 2;
+    RunSimulation(request, nullptr);
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+
+  static Trajectory Run(const EstimatorConfig& config) {
+    const DatasetReader data((*dir_ / "data").string());
+    Estimator estimator(config, data.info().T_imu_lidar);
+    Trajectory out;
+    size_t next = 0;
+    for (size_t i = 0; i < data.scans().size(); ++i) {
+      const LidarScan scan = data.LoadScan(i);
+      while (next < data.imu().size() && (next == 0 || data.imu()[next - 1].t < scan.t_end)) {
+        estimator.AddImu(data.imu()[next++]);
+      }
+      if (auto e = estimator.AddScan(scan)) out.push_back({e->t, e->state.T_world_imu});
+    }
+    return out;
+  }
+
+  static fs::path* dir_;
+};
+fs::path* OdometryBlockTest::dir_ = nullptr;
+
+TEST_F(OdometryBlockTest, LidarInertialDriftIsBounded) {
+  const Trajectory estimate = Run(EstimatorConfig());
+  const Trajectory truth = ReadTum((*dir_ / "data" / "ground_truth.tum").string());
+  ASSERT_GT(estimate.size(), 350u);  // every revolution after initialisation
+  EvaluationConfig ec;
+  // The odometry frame is gravity-aligned with zero yaw at the first state, the truth's is
+  // ENU: compare after the usual SE(3) alignment of the whole trajectory (ATE).
+  ec.alignment = "se3";
+  const EvaluationResult r = EvaluateTrajectory(truth, estimate, ec);
+  const double path = r.path_length_m;
+  std::printf("path %.1f m: position error mean %.3f m, max %.3f m\n", path,
+              r.position_error_m.mean, r.position_error_m.max);
+  ASSERT_GT(path, 60.0);
+  // Bound from the sensors: each registration against the map is good to a few millimetres
+  // (1.5 cm range noise averaged over ~1000 features), so over ~400 revolutions a random walk
+  // of that size stays within ~5 cm; 0.2 % of the distance allows for the heading error the
+  // gyro noise (7 mdps/sqrt(Hz)) and the map leave. Failing this means the estimator drifts.
+  EXPECT_LT(r.position_error_m.max, 0.05 + 0.002 * path);
+}
+
+TEST_F(OdometryBlockTest, LidarOnlyAlsoTracks) {
+  EstimatorConfig config;
+  config.use_imu = false;
+  const Trajectory estimate = Run(config);
+  const Trajectory truth = ReadTum((*dir_ / "data" / "ground_truth.tum").string());
+  EvaluationConfig ec;
+  ec.alignment = "se3";
+  const EvaluationResult r = EvaluateTrajectory(truth, estimate, ec);
+  std::printf("LiDAR only: position error mean %.3f m, max %.3f m\n", r.position_error_m.mean,
+              r.position_error_m.max);
+  EXPECT_LT(r.position_error_m.max, 0.2 + 0.01 * r.path_length_m);
+}
+
+}  // namespace
+}  // namespace galio
