@@ -6,7 +6,7 @@
 # Usage: ci/bench-odometry.sh [SEED] [SCENES...]   (default: seed 21, industrial harbor)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-galio=./build/apps/galio
+galio="${GALIO:-./build/apps/galio}"
 seed="${1:-21}"
 shift || true
 scenes=("$@")

@@ -11,7 +11,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 for threads in 1 2; do
   echo "== industrial, seed $seed, $threads thread(s)"
-  ./build/apps/galio simulate --scene industrial --seed "$seed" "${dur[@]}" --threads "$threads" \
+  "${GALIO:-./build/apps/galio}" simulate --scene industrial --seed "$seed" "${dur[@]}" --threads "$threads" \
     --no-render --out "$tmp/t$threads" 2>/dev/null | tail -1
   rm -rf "$tmp/t$threads"
 done
