@@ -19,4 +19,16 @@ const char* MaterialName(Material m) {
   return "unknown";
 }
 
+void RayQuery::CastAtTimes(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions,
+                           const double* times, int n, float tmax, const uint64_t* keys,
+                           RayHit* hits) const {
+  for (int start = 0; start < n;) {
+    int end = start + 1;
+    while (end < n && times[end] == times[start]) ++end;
+    Cast(origins + start, directions + start, end - start, times[start], tmax, keys + start,
+         hits + start);
+    start = end;
+  }
+}
+
 }  // namespace galio

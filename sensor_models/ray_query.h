@@ -45,6 +45,16 @@ class RayQuery {
   virtual void Cast(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
                     double t, float tmax, const uint64_t* keys, RayHit* hits) const = 0;
 
+  // As Cast, but ray i is taken at its own time times[i] [s], and keys must not be nullptr.
+  // Lets a caller batch rays that are coherent in space but not simultaneous (one laser over
+  // several VLP-16 firing sequences) without giving up each ray's time. An implementation may
+  // trace a batch's rays together, so a ray that grazes an edge can come out differently in
+  // another batch; the same batch always gives the same hits. The default casts each run of
+  // equal consecutive times with one Cast.
+  virtual void CastAtTimes(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions,
+                           const double* times, int n, float tmax, const uint64_t* keys,
+                           RayHit* hits) const;
+
   // True when something opaque lies between origin and origin + tmax * direction at time t.
   // Foliage counts as opaque for GNSS signals (L1 is strongly attenuated by wet canopies).
   virtual bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,

@@ -10,6 +10,7 @@
 
 #include "estimator/common/params.h"
 #include "sensor_models/random.h"
+#include "sensor_models/vlp16_model_noise.h"
 
 namespace galio {
 namespace {
@@ -21,27 +22,6 @@ constexpr double kDegToRad = kPi / 180.0;
 // foliage pass-through) mixed with one constant per use, so the streams are independent.
 constexpr uint64_t kNoiseSalt = 0x8ebc6af09c88c6e3ULL;
 constexpr uint64_t kDropoutSalt = 0x589965cc75374cc3ULL;
-
-// Two independent standard normals from one key by Marsaglia's polar method: a point drawn
-// uniformly in the unit disc (the two 32-bit halves of a hash, redrawn from the next hash in the
-// 21 % of cases that fall outside) gives both with one log and no trigonometry. One pair per
-// ray serves the range and the intensity noise.
-struct NormalPair {
-  double a, b;
-};
-inline NormalPair HashNormalPair(uint64_t key) {
-  constexpr double kScale = 1.0 / 2147483648.0;  // 2^-31: 32-bit halves to (-1, 1)
-  for (uint64_t attempt = 0;; ++attempt) {
-    const uint64_t bits = Mix64(key + attempt * 0x9e3779b97f4a7c15ULL);
-    const double x = (static_cast<double>(bits >> 32) + 0.5) * kScale - 1.0;
-    const double y = (static_cast<double>(bits & 0xffffffffULL) + 0.5) * kScale - 1.0;
-    const double r2 = x * x + y * y;
-    if (r2 < 1.0) {
-      const double f = std::sqrt(-2.0 * std::log(r2) / r2);
-      return {x * f, y * f};
-    }
-  }
-}
 
 void CheckRange(const char* name, double value, double lo, double hi) {
   if (!(value >= lo && value <= hi)) {
@@ -107,6 +87,8 @@ Vlp16Model::Vlp16Model(const Vlp16Config& config, uint64_t seed)
   // The small epsilon keeps an exact fit (none occurs in 300..1200 rpm) from losing a sequence.
   sequences_ = static_cast<int>(std::floor(period_s_ / kSequenceInterval_s + 1e-9));
   azimuth_rate_rad_s_ = 2.0 * kPi / period_s_;
+  cos_step_ = std::cos(azimuth_rate_rad_s_ * kSequenceInterval_s);
+  sin_step_ = std::sin(azimuth_rate_rad_s_ * kSequenceInterval_s);
   cos_max_incidence_ = std::cos(config_.max_incidence_deg * kDegToRad);
 
   for (int k = 0; k < kLasers; ++k) {
@@ -120,6 +102,7 @@ Vlp16Model::Vlp16Model(const Vlp16Config& config, uint64_t seed)
     l.sin_da = std::sin(azimuth_rate_rad_s_ * offset_s);
     l.fraction = offset_s / kSequenceInterval_s;
     l.ring = static_cast<uint16_t>(RingOfLaser(k));
+    l.mixed_index = Mix64(static_cast<uint64_t>(k));
   }
   for (int m = 0; m < static_cast<int>(Material::kCount); ++m) {
     const double r = MaterialReflectivity(static_cast<Material>(m));
@@ -132,33 +115,44 @@ Vlp16Model::Vlp16Model(const Vlp16Config& config, uint64_t seed)
 LidarScan Vlp16Model::Scan(int64_t revolution, double t_start,
                            const std::function<Eigen::Isometry3d(double t)>& T_world_lidar,
                            const RayQuery& world, int num_threads) const {
+  LidarScan scan;
+  Scan(revolution, t_start, T_world_lidar, world, num_threads, &scan);
+  return scan;
+}
+
+void Vlp16Model::Scan(int64_t revolution, double t_start,
+                      const std::function<Eigen::Isometry3d(double t)>& T_world_lidar,
+                      const RayQuery& world, int num_threads, LidarScan* out) const {
   if (num_threads < 1) {
     throw std::runtime_error("Vlp16Model::Scan: num_threads must be >= 1, got " +
                              std::to_string(num_threads));
   }
-  LidarScan scan;
+  LidarScan& scan = *out;
+  scan.points.clear();
   scan.t_start = t_start;
   scan.t_end = t_start + (sequences_ - 1) * kSequenceInterval_s + (kLasers - 1) * kFiringInterval_s;
-  const int threads = std::min(num_threads, sequences_);
+  const int blocks = (sequences_ + kBlockSequences - 1) / kBlockSequences;
+  const int threads = std::min(num_threads, blocks);
   if (threads == 1) {
     scan.points.reserve(static_cast<size_t>(sequences_) * kLasers);
-    ScanSequences(revolution, t_start, 0, sequences_, T_world_lidar, world, &scan.points);
-    return scan;
+    ScanBlocks(revolution, t_start, 0, blocks, T_world_lidar, world, &scan.points);
+    return;
   }
 
-  // Contiguous blocks of sequences, one per thread, joined in order: the output is the same
-  // as the single-threaded one because every ray depends only on its own key.
+  // Contiguous runs of blocks, one per thread, joined in order: the output is the same as the
+  // single-threaded one because every ray depends only on its own key and its block, and the
+  // blocks do not depend on the thread count.
   std::vector<std::vector<LidarPoint>> parts(threads);
   std::vector<std::exception_ptr> errors(threads);
   std::vector<std::thread> workers;
   workers.reserve(threads);
   for (int i = 0; i < threads; ++i) {
-    const int first = static_cast<int>(static_cast<int64_t>(sequences_) * i / threads);
-    const int last = static_cast<int>(static_cast<int64_t>(sequences_) * (i + 1) / threads);
+    const int first = static_cast<int>(static_cast<int64_t>(blocks) * i / threads);
+    const int last = static_cast<int>(static_cast<int64_t>(blocks) * (i + 1) / threads);
     workers.emplace_back([&, i, first, last] {
       try {
-        parts[i].reserve(static_cast<size_t>(last - first) * kLasers);
-        ScanSequences(revolution, t_start, first, last, T_world_lidar, world, &parts[i]);
+        parts[i].reserve(static_cast<size_t>(last - first) * kBlockSequences * kLasers);
+        ScanBlocks(revolution, t_start, first, last, T_world_lidar, world, &parts[i]);
       } catch (...) {
         errors[i] = std::current_exception();
       }
@@ -172,17 +166,24 @@ LidarScan Vlp16Model::Scan(int64_t revolution, double t_start,
   for (const auto& p : parts) total += p.size();
   scan.points.reserve(total);
   for (const auto& p : parts) scan.points.insert(scan.points.end(), p.begin(), p.end());
-  return scan;
 }
 
-void Vlp16Model::ScanSequences(int64_t revolution, double t_start, int first, int last,
-                               const std::function<Eigen::Isometry3d(double t)>& T_world_lidar,
-                               const RayQuery& world, std::vector<LidarPoint>* points) const {
-  Eigen::Vector3d origins[kLasers];
-  Eigen::Vector3f directions[kLasers];
-  Eigen::Vector3d local_directions[kLasers];
-  uint64_t keys[kLasers];
-  RayHit hits[kLasers];
+void Vlp16Model::ScanBlocks(int64_t revolution, double t_start, int first, int last,
+                            const std::function<Eigen::Isometry3d(double t)>& T_world_lidar,
+                            const RayQuery& world, std::vector<LidarPoint>* points) const {
+  // Ray i = k * m + j is laser k in the block's sequence j (m sequences in the block), so each
+  // laser's rays are consecutive: neighbours in azimuth, which the world traces together.
+  constexpr int kRays = kLasers * kBlockSequences;
+  Eigen::Vector3d origins[kRays];
+  Eigen::Vector3f directions[kRays];
+  Eigen::Vector3d local_directions[kRays];
+  double times[kRays];
+  uint64_t keys[kRays];
+  RayHit hits[kRays];
+  // A block's returns are gathered here, field by field, and appended in one go: building each
+  // point in a temporary and pushing it back made the compiler reload it across partly
+  // overlapping stores, a store-forwarding stall per point.
+  LidarPoint returns[kRays];
 
   const uint64_t revolution_key = HashCombine(seed_, static_cast<uint64_t>(revolution));
   const double start_azimuth = config_.start_azimuth_deg * kDegToRad;
@@ -192,81 +193,102 @@ void Vlp16Model::ScanSequences(int64_t revolution, double t_start, int first, in
   const double dropout = config_.dropout_probability;
   const bool noisy = sigma_range > 0 || sigma_intensity > 0;
 
-  // The pose at each sequence boundary serves as the end of one sequence and the start of the
-  // next, so the (possibly expensive) trajectory is evaluated once per sequence. Boundary s is
-  // always computed by the same expression, so a block of sequences starting at s sees bit for
-  // bit the pose the block ending there saw: the thread count cannot change the result.
+  // The pose sample at each block boundary serves as the end of one block and the start of the
+  // next. Boundary s is always computed by the same expression, so a run of blocks starting at
+  // s sees bit for bit the pose the run ending there saw: the thread count cannot change the
+  // result.
   const auto boundary_time = [&](int s) { return t_start + s * kSequenceInterval_s; };
-  const Eigen::Isometry3d T_begin = T_world_lidar(boundary_time(first));
+  const auto block_end = [&](int b) { return std::min((b + 1) * kBlockSequences, sequences_); };
+  const Eigen::Isometry3d T_begin = T_world_lidar(boundary_time(first * kBlockSequences));
   Eigen::Matrix3d R0 = T_begin.linear();
   Eigen::Vector3d p0 = T_begin.translation();
 
-  for (int s = first; s < last; ++s) {
-    const double t_seq = s * kSequenceInterval_s;  // since the revolution's first firing
-    const Eigen::Isometry3d T_end = T_world_lidar(boundary_time(s + 1));
+  for (int b = first; b < last; ++b) {
+    const int s0 = b * kBlockSequences;
+    const int m = block_end(b) - s0;
+    const Eigen::Isometry3d T_end = T_world_lidar(boundary_time(block_end(b)));
     const Eigen::Matrix3d R1 = T_end.linear();
     const Eigen::Vector3d p1 = T_end.translation();
-    // Pose at fraction f of the sequence: p0 + f dp and the blend R0 + f dR. Over 55 us the
-    // blend leaves the geodesic by at most theta^2 / 8 (theta = rotation over the sequence:
-    // 1.5e-9 at 2 rad/s), far below the float precision of the output.
+    // Pose at fraction f of the block: p0 + f dp and the blend R0 + f dR. Over 885 us the
+    // blend leaves the geodesic by at most theta^2 / 8 (theta = rotation over the block:
+    // 1.8e-3 rad at 2 rad/s gives 4e-7).
     const Eigen::Matrix3d dR = R1 - R0;
     const Eigen::Vector3d dp = p1 - p0;
-    const double azimuth = start_azimuth + azimuth_rate_rad_s_ * t_seq;
-    const double cos_a = std::cos(azimuth), sin_a = std::sin(azimuth);
-    const uint64_t sequence_key = HashCombine(revolution_key, static_cast<uint64_t>(s));
+    const double inv_m = 1.0 / m;
 
-    // Each laser's ray from the pose at its own firing time.
-    for (int k = 0; k < kLasers; ++k) {
-      const Laser& l = lasers_[k];
-      const double ca = cos_a * l.cos_da - sin_a * l.sin_da;  // cos(azimuth + advance)
-      const double sa = sin_a * l.cos_da + cos_a * l.sin_da;
-      const Eigen::Vector3d d(l.cos_w * ca, -l.cos_w * sa, l.sin_w);
-      local_directions[k] = d;
-      const double f = l.fraction;
-      origins[k] = p0 + f * dp + l.height_m * (R0.col(2) + f * dR.col(2));
-      directions[k] = (R0 * d + f * (dR * d)).cast<float>();
-      keys[k] = HashCombine(sequence_key, static_cast<uint64_t>(k));
-    }
-    // One time for the 16 rays (moving objects): the middle firing, 17 us from either end.
-    world.Cast(origins, directions, kLasers, t_start + t_seq + 7.5 * kFiringInterval_s, tmax, keys,
-               hits);
-
-    for (int k = 0; k < kLasers; ++k) {
-      const RayHit& hit = hits[k];
-      if (!hit.hit || hit.material == Material::kWater) continue;
-      const double cos_incidence = std::abs(static_cast<double>(hit.normal.dot(directions[k])));
-      if (cos_incidence < cos_max_incidence_) continue;
-      if (dropout > 0 && HashUniform(keys[k] ^ kDropoutSalt) < dropout) continue;
-      const NormalPair noise = noisy ? HashNormalPair(keys[k] ^ kNoiseSalt) : NormalPair{0, 0};
-      const double range = hit.range + sigma_range * noise.a;
-      if (range < config_.range_min_m || range > config_.range_max_m) continue;
-
-      // Reflectivity byte: diffuse surfaces fall off with cos(incidence) (Lambert), retro-
-      // reflectors stay in their 101..255 class.
-      const double reflectivity = reflectivity_[static_cast<size_t>(hit.material)];
-      double intensity, lo, hi;
-      if (reflectivity > 100) {
-        intensity = 101.0 + (reflectivity - 101.0) * cos_incidence;
-        lo = 101;
-        hi = 255;
-      } else {
-        intensity = reflectivity * cos_incidence;
-        lo = 0;
-        hi = 100;
+    // Each laser's ray from the pose at its own firing time. The azimuth of the block's first
+    // sequence is exact, the next ones advance by a rotation (15 steps: rounding ~1e-15 rad).
+    const double azimuth = start_azimuth + azimuth_rate_rad_s_ * s0 * kSequenceInterval_s;
+    double cos_a = std::cos(azimuth), sin_a = std::sin(azimuth);
+    for (int j = 0; j < m; ++j) {
+      const int s = s0 + j;
+      const double t_seq = s * kSequenceInterval_s;  // since the revolution's first firing
+      if (j > 0) {
+        const double c = cos_a * cos_step_ - sin_a * sin_step_;
+        sin_a = sin_a * cos_step_ + cos_a * sin_step_;
+        cos_a = c;
       }
-      intensity = std::clamp(intensity + sigma_intensity * noise.b, lo, hi);
-
-      const Laser& l = lasers_[k];
-      const Eigen::Vector3d& d = local_directions[k];
-      LidarPoint p;
-      p.x = static_cast<float>(range * d.x());
-      p.y = static_cast<float>(range * d.y());
-      p.z = static_cast<float>(l.height_m + range * d.z());
-      p.intensity = static_cast<float>(static_cast<int>(intensity + 0.5));  // >= 0: rounds
-      p.ring = l.ring;
-      p.time = static_cast<float>(t_seq + k * kFiringInterval_s);
-      points->push_back(p);
+      const uint64_t sequence_key = HashCombine(revolution_key, static_cast<uint64_t>(s));
+      // One time for a sequence's 16 rays (moving objects): the middle firing, 17 us from
+      // either end.
+      const double t_mid = t_start + t_seq + 7.5 * kFiringInterval_s;
+      for (int k = 0; k < kLasers; ++k) {
+        const Laser& l = lasers_[k];
+        const int i = k * m + j;
+        const double ca = cos_a * l.cos_da - sin_a * l.sin_da;  // cos(azimuth + advance)
+        const double sa = sin_a * l.cos_da + cos_a * l.sin_da;
+        const Eigen::Vector3d d(l.cos_w * ca, -l.cos_w * sa, l.sin_w);
+        local_directions[i] = d;
+        const double f = (j + l.fraction) * inv_m;
+        origins[i] = p0 + f * dp + l.height_m * (R0.col(2) + f * dR.col(2));
+        directions[i] = (R0 * d + f * (dR * d)).cast<float>();
+        keys[i] = Mix64(sequence_key ^ l.mixed_index);  // HashCombine(sequence_key, k)
+        times[i] = t_mid;
+      }
     }
+    world.CastAtTimes(origins, directions, times, m * kLasers, tmax, keys, hits);
+
+    int count = 0;
+    for (int j = 0; j < m; ++j) {
+      const double t_seq = (s0 + j) * kSequenceInterval_s;
+      for (int k = 0; k < kLasers; ++k) {
+        const int i = k * m + j;
+        const RayHit& hit = hits[i];
+        if (!hit.hit || hit.material == Material::kWater) continue;
+        const double cos_incidence = std::abs(static_cast<double>(hit.normal.dot(directions[i])));
+        if (cos_incidence < cos_max_incidence_) continue;
+        if (dropout > 0 && HashUniform(keys[i] ^ kDropoutSalt) < dropout) continue;
+        const NormalPair noise = noisy ? HashNormalPair(keys[i] ^ kNoiseSalt) : NormalPair{0, 0};
+        const double range = hit.range + sigma_range * noise.a;
+        if (range < config_.range_min_m || range > config_.range_max_m) continue;
+
+        // Reflectivity byte: diffuse surfaces fall off with cos(incidence) (Lambert), retro-
+        // reflectors stay in their 101..255 class.
+        const double reflectivity = reflectivity_[static_cast<size_t>(hit.material)];
+        double intensity, lo, hi;
+        if (reflectivity > 100) {
+          intensity = 101.0 + (reflectivity - 101.0) * cos_incidence;
+          lo = 101;
+          hi = 255;
+        } else {
+          intensity = reflectivity * cos_incidence;
+          lo = 0;
+          hi = 100;
+        }
+        intensity = std::clamp(intensity + sigma_intensity * noise.b, lo, hi);
+
+        const Laser& l = lasers_[k];
+        const Eigen::Vector3d& d = local_directions[i];
+        LidarPoint& p = returns[count++];
+        p.x = static_cast<float>(range * d.x());
+        p.y = static_cast<float>(range * d.y());
+        p.z = static_cast<float>(l.height_m + range * d.z());
+        p.intensity = static_cast<float>(static_cast<int>(intensity + 0.5));  // >= 0: rounds
+        p.ring = l.ring;
+        p.time = static_cast<float>(t_seq + k * kFiringInterval_s);
+      }
+    }
+    points->insert(points->end(), returns, returns + count);
     R0 = R1;
     p0 = p1;
   }

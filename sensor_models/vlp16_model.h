@@ -84,16 +84,34 @@ class Vlp16Model {
   double beam_height_m(int laser) const { return lasers_[laser].height_m; }
   static int RingOfLaser(int laser) { return laser % 2 == 0 ? laser / 2 : 8 + laser / 2; }
 
+  // Firing sequences that share one pose sample and one RayQuery::CastAtTimes call: the 16
+  // rays of each laser in such a block are neighbours in azimuth (0.2 deg apart at 600 rpm),
+  // which Embree traces about 2.4 times faster as a packet than the vertical fan of one
+  // sequence.
+  static constexpr int kBlockSequences = 16;
+
   // Simulates revolution `revolution` whose first firing is at t_start [s]. T_world_lidar(t)
-  // is evaluated at every sequence boundary (sequences_per_revolution() + 1 times, plus one
-  // per extra thread) and must be safe to call from num_threads threads at once. Points come
-  // in firing order, in the sensor frame at each point's own firing time. The result depends
-  // only on the arguments and the seed, never on num_threads (>= 1): the randomness of laser k
-  // in sequence s is keyed by HashCombine(HashCombine(HashCombine(StreamSeed(seed, "lidar"),
-  // revolution), s), k), and the same key goes to RayQuery::Cast.
+  // is sampled at every kBlockSequences-th sequence boundary and at the revolution's end
+  // (ceil(sequences_per_revolution() / kBlockSequences) + 1 times, plus one per extra thread)
+  // and must be safe to call from num_threads threads at once. Each laser's pose at its own
+  // firing time is interpolated linearly between the samples, 885 us apart (the error grows
+  // with the square of the spacing): against the truth spline of the shipped scenes' drives
+  // (seed 11, sampled along the whole route) that is within 0.5 um in position and 5e-7 rad in
+  // attitude, 0.05 mm at 100 m, far below the 15 mm range noise; samples every sequence gave
+  // 2e-9. Points come in firing order, in the sensor frame at each
+  // point's own firing time; rays meet moving objects where they are at their sequence's
+  // middle firing. The result depends only on the arguments and the seed, never on
+  // num_threads (>= 1): the randomness of laser k in sequence s is keyed by
+  // HashCombine(HashCombine(HashCombine(StreamSeed(seed, "lidar"), revolution), s), k), and the
+  // same key goes to RayQuery::CastAtTimes.
   LidarScan Scan(int64_t revolution, double t_start,
                  const std::function<Eigen::Isometry3d(double t)>& T_world_lidar,
                  const RayQuery& world, int num_threads) const;
+  // The same into *scan, reusing its point storage, so that a caller simulating revolution
+  // after revolution allocates (and page-faults) once.
+  void Scan(int64_t revolution, double t_start,
+            const std::function<Eigen::Isometry3d(double t)>& T_world_lidar, const RayQuery& world,
+            int num_threads, LidarScan* scan) const;
 
  private:
   struct Laser {
@@ -103,18 +121,21 @@ class Vlp16Model {
     double cos_da = 1, sin_da = 0;  // azimuth advance since the sequence's first firing
     double fraction = 0;            // firing time within the sequence / sequence interval
     uint16_t ring = 0;
+    uint64_t mixed_index = 0;  // Mix64(laser): HashCombine(key, laser) = Mix64(key ^ this)
   };
 
-  // Simulates sequences [first, last) and appends their returns to *points.
-  void ScanSequences(int64_t revolution, double t_start, int first, int last,
-                     const std::function<Eigen::Isometry3d(double t)>& T_world_lidar,
-                     const RayQuery& world, std::vector<LidarPoint>* points) const;
+  // Simulates the sequences of blocks [first, last) (block b: sequences b * kBlockSequences
+  // onwards) and appends their returns to *points.
+  void ScanBlocks(int64_t revolution, double t_start, int first, int last,
+                  const std::function<Eigen::Isometry3d(double t)>& T_world_lidar,
+                  const RayQuery& world, std::vector<LidarPoint>* points) const;
 
   Vlp16Config config_;
   uint64_t seed_;
   double period_s_;
   int sequences_;
-  double azimuth_rate_rad_s_;  // [rad/s]
+  double azimuth_rate_rad_s_;   // [rad/s]
+  double cos_step_, sin_step_;  // of the azimuth advance from one sequence to the next
   double cos_max_incidence_;
   std::array<Laser, kLasers> lasers_;
   std::array<float, static_cast<size_t>(Material::kCount)> reflectivity_;  // scaled table

@@ -133,14 +133,23 @@ double FoliageFreePath(uint64_t key, uint32_t tree, double mean_free_path_m) {
 }
 
 Eigen::Vector3f FoliageNormal(uint64_t key, uint32_t tree, const Eigen::Vector3f& direction) {
-  // Isotropic direction from three normals; the hash seeds differ from the free path's.
+  // Isotropic direction by Marsaglia's method (1972): (x, y) uniform in the unit disc, s = x^2 +
+  // y^2, gives (2 x sqrt(1 - s), 2 y sqrt(1 - s), 1 - 2 s) uniform on the sphere; the disc point
+  // comes from the two 32-bit halves of a hash, redrawn in the 21 % of cases outside the disc.
+  // The hash seeds differ from the free path's.
   const uint64_t base = HashCombine(HashCombine(key, tree), 0x6c656166ULL);  // "leaf"
-  Eigen::Vector3f n(static_cast<float>(HashNormal(base + 1)),
-                    static_cast<float>(HashNormal(base + 2)),
-                    static_cast<float>(HashNormal(base + 3)));
-  const float norm = n.norm();
-  n = norm > 1e-6f ? Eigen::Vector3f(n / norm) : Eigen::Vector3f(-direction.normalized());
-  return n.dot(direction) > 0.0f ? Eigen::Vector3f(-n) : n;
+  constexpr double kScale = 1.0 / 2147483648.0;  // 2^-31: 32-bit halves to (-1, 1)
+  for (uint64_t attempt = 0;; ++attempt) {
+    const uint64_t bits = Mix64(base + attempt * 0x9e3779b97f4a7c15ULL);
+    const double x = (static_cast<double>(bits >> 32) + 0.5) * kScale - 1.0;
+    const double y = (static_cast<double>(bits & 0xffffffffULL) + 0.5) * kScale - 1.0;
+    const double s = x * x + y * y;
+    if (s >= 1.0) continue;
+    const double r = 2.0 * std::sqrt(1.0 - s);
+    const Eigen::Vector3f n(static_cast<float>(x * r), static_cast<float>(y * r),
+                            static_cast<float>(1.0 - 2.0 * s));
+    return n.dot(direction) > 0.0f ? Eigen::Vector3f(-n) : n;
+  }
 }
 
 RTCGeometry NewCanopyGeometry(RTCDevice device, const std::vector<CanopyShape>* canopies) {

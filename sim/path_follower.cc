@@ -123,6 +123,18 @@ std::vector<Eigen::Vector2d> Resample(const std::vector<Eigen::Vector2d>& p, dou
   return out;
 }
 
+// Distance from p to segment i of the route (i to i + 1, wrapping for the closing segment).
+double SegmentDistance(const std::vector<Eigen::Vector2d>& w, size_t i, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d a = w[i], ab = w[(i + 1) % w.size()] - a;
+  const double f = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+  return (a + f * ab - p).norm();
+}
+
+size_t SegmentCount(const Route& route) {
+  const size_t n = route.waypoints.size();
+  return n == 0 ? 0 : (route.closed ? n : n - 1);
+}
+
 }  // namespace
 
 ReferencePath::ReferencePath(const Route& route, double cruise_mps, const PathFollowerConfig& c) {
@@ -217,13 +229,46 @@ double DistanceToRoute(const Route& route, const Eigen::Vector2d& p) {
   const auto& w = route.waypoints;
   if (w.empty()) return 1e300;
   double best = (p - w[0]).norm();
-  const size_t segments = route.closed ? w.size() : w.size() - 1;
-  for (size_t i = 0; i < segments; ++i) {
-    const Eigen::Vector2d a = w[i], ab = w[(i + 1) % w.size()] - a;
-    const double f = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
-    best = std::min(best, (a + f * ab - p).norm());
-  }
+  const size_t segments = SegmentCount(route);
+  for (size_t i = 0; i < segments; ++i) best = std::min(best, SegmentDistance(w, i, p));
   return best;
+}
+
+bool RouteProximity::Within(const Eigen::Vector2d& p, double distance_m) {
+  const auto& w = route_.waypoints;
+  const size_t segments = SegmentCount(route_);
+  if (segments == 0) return DistanceToRoute(route_, p) <= distance_m;
+  // The window reaches further ahead than back: the car moves forward along the route. Any
+  // segment's distance bounds the true (minimum) distance from above.
+  constexpr long kBack = 3, kAhead = 8;
+  const long n = static_cast<long>(segments);
+  double best = 1e300;
+  size_t best_i = last_;
+  for (long k = -kBack; k <= kAhead; ++k) {
+    long i = static_cast<long>(last_) + k;
+    if (route_.closed) {
+      i = ((i % n) + n) % n;
+    } else if (i < 0 || i >= n) {
+      continue;
+    }
+    const double d = SegmentDistance(w, static_cast<size_t>(i), p);
+    if (d < best) {
+      best = d;
+      best_i = static_cast<size_t>(i);
+    }
+  }
+  last_ = best_i;
+  if (best <= distance_m) return true;
+  // Far from the window: decide on the whole route, and resume from its nearest segment.
+  best = (p - w[0]).norm();
+  for (size_t i = 0; i < segments; ++i) {
+    const double d = SegmentDistance(w, i, p);
+    if (d < best) {
+      best = d;
+      last_ = i;
+    }
+  }
+  return best <= distance_m;
 }
 
 PathFollower::PathFollower(const Route& route, double cruise_mps, const VehicleGeometry& geometry,

@@ -88,6 +88,21 @@ class ReferencePath {
 // Distance [m] from p to the route polyline (closing segment included for closed routes).
 double DistanceToRoute(const Route& route, const Eigen::Vector2d& p);
 
+// DistanceToRoute(route, p) <= distance_m for a point that moves along the route in small steps
+// (the car at every physics step), in O(1) per call instead of O(route): it looks at a few
+// segments around the nearest one of the previous call, which bound the distance from above,
+// and searches the whole route only when they are all farther than distance_m. The answer is
+// always exactly that of DistanceToRoute.
+class RouteProximity {
+ public:
+  explicit RouteProximity(const Route& route) : route_(route) {}
+  bool Within(const Eigen::Vector2d& p, double distance_m);
+
+ private:
+  const Route& route_;
+  size_t last_ = 0;  // nearest segment at the previous call
+};
+
 // What the car's geometry tells the controller.
 struct VehicleGeometry {
   double wheelbase_m = 2.7;

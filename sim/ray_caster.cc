@@ -1,4 +1,4 @@
-// Embree scene construction and the Cast / Occluded queries.
+// Embree scene construction and the Occluded query.
 #include "sim/ray_caster.h"
 
 #include <algorithm>
@@ -11,12 +11,6 @@
 
 namespace galio {
 namespace {
-
-// Fixed geometry ids, so a hit's geomID tells what was hit without a lookup.
-constexpr unsigned kTerrainGeom = 0;
-constexpr unsigned kObjectGeom = 1;
-constexpr unsigned kCanopyGeom = 2;
-constexpr unsigned kWaterGeom = 3;
 
 struct GeometryDeleter {
   void operator()(RTCGeometryTy* g) const { rtcReleaseGeometry(g); }
@@ -50,12 +44,6 @@ RTCBuildQuality ParseQuality(const std::string& name) {
   throw ConfigError("ray caster build_quality must be low, medium or high, got '" + name + "'");
 }
 
-Eigen::Vector3f UnitFacing(Eigen::Vector3f n, const Eigen::Vector3f& direction) {
-  const float norm = n.norm();
-  n = norm > 0.0f ? Eigen::Vector3f(n / norm) : Eigen::Vector3f(-direction.normalized());
-  return n.dot(direction) > 0.0f ? Eigen::Vector3f(-n) : n;
-}
-
 }  // namespace
 
 void RayCaster::OnEmbreeError(void* user, RTCError code, const char* message) {
@@ -65,7 +53,7 @@ void RayCaster::OnEmbreeError(void* user, RTCError code, const char* message) {
 }
 
 RayCaster::RayCaster(const Scene& scene, const RayCasterConfig& config)
-    : cylinder_sides_(config.cylinder_sides), terrain_(scene.terrain), movers_(scene.movers) {
+    : cylinder_sides_(config.cylinder_sides), movers_(scene.movers, scene.terrain) {
   if (config.ray_mode == "packet16") {
     mode_ = Mode::kPacket16;
   } else if (config.ray_mode == "single") {
@@ -77,7 +65,7 @@ RayCaster::RayCaster(const Scene& scene, const RayCasterConfig& config)
                       config.ray_mode + "'");
   }
   const RTCBuildQuality quality = ParseQuality(config.build_quality);
-  for (const MovingVehicle& m : movers_) {
+  for (const MovingVehicle& m : scene.movers) {
     if (!(m.size.minCoeff() > 0.0)) {
       throw ConfigError("mover '" + m.name + "' needs a positive size");
     }
@@ -199,107 +187,18 @@ void RayCaster::AddWater(const Scene& scene) {
   ThrowOnError("adding the water");
 }
 
-void RayCaster::PlaceMovers(double t, std::vector<PlacedMover>* placed) const {
-  placed->clear();
-  for (const MovingVehicle& m : movers_) {
-    const MoverPose pose = MoverPoseAt(m, t);
-    const double ground = terrain_.Height(pose.xy.x(), pose.xy.y());
-    placed->push_back({Eigen::Vector3d(pose.xy.x(), pose.xy.y(), ground + 0.5 * m.size.z()),
-                       static_cast<float>(std::cos(pose.yaw_rad)),
-                       static_cast<float>(std::sin(pose.yaw_rad)), (0.5 * m.size).cast<float>(),
-                       m.material});
-  }
-}
-
-bool RayCaster::IntersectMover(const PlacedMover& m, const Eigen::Vector3d& origin,
-                               const Eigen::Vector3f& direction, float tmax, float* t,
-                               Eigen::Vector3f* normal) {
-  // Into the mover's frame: x along its heading.
-  const Eigen::Vector3f p = (origin - m.centre).cast<float>();
-  const Eigen::Vector3f o(m.cos_yaw * p.x() + m.sin_yaw * p.y(),
-                          -m.sin_yaw * p.x() + m.cos_yaw * p.y(), p.z());
-  const Eigen::Vector3f d(m.cos_yaw * direction.x() + m.sin_yaw * direction.y(),
-                          -m.sin_yaw * direction.x() + m.cos_yaw * direction.y(), direction.z());
-  Eigen::Vector3f n;
-  if (!RayBoxLocal(o, d, m.half, 0.0f, tmax, t, &n)) return false;
-  *normal = Eigen::Vector3f(m.cos_yaw * n.x() - m.sin_yaw * n.y(),
-                            m.sin_yaw * n.x() + m.cos_yaw * n.y(), n.z());
-  return true;
-}
-
-void RayCaster::Finish(unsigned geom_id, unsigned prim_id, float tfar, const Eigen::Vector3f& ng,
-                       const Eigen::Vector3d& origin, const Eigen::Vector3f& direction, float tmax,
-                       uint64_t key, const std::vector<PlacedMover>& movers, RayHit* hit) const {
-  RayHit h;
-  if (geom_id != RTC_INVALID_GEOMETRY_ID) {
-    h.hit = true;
-    h.range = tfar;
-    switch (geom_id) {
-      case kTerrainGeom:
-        h.material = Material::kAsphalt;
-        h.normal = UnitFacing(ng, direction);
-        break;
-      case kObjectGeom:
-        h.material = object_materials_[prim_id];
-        h.normal = UnitFacing(ng, direction);
-        break;
-      case kCanopyGeom:
-        h.material = Material::kFoliage;
-        h.normal = FoliageNormal(key, prim_id, direction);
-        break;
-      default:
-        h.material = Material::kWater;
-        h.normal = UnitFacing(ng, direction);
-        break;
-    }
-  }
-  float nearest = h.hit ? h.range : tmax;
-  for (const PlacedMover& m : movers) {
-    float t;
-    Eigen::Vector3f n;
-    if (!IntersectMover(m, origin, direction, nearest, &t, &n)) continue;
-    nearest = t;
-    h.hit = true;
-    h.range = t;
-    h.material = m.material;
-    h.normal = UnitFacing(n, direction);
-  }
-  *hit = h;
-}
-
-void RayCaster::Cast(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
-                     double t, float tmax, const uint64_t* keys, RayHit* hits) const {
-  if (n <= 0) return;
-  std::vector<PlacedMover> movers;
-  PlaceMovers(t, &movers);
-  CastContext ctx;
-  rtcInitIntersectContext(&ctx.base);
-  ctx.keys = keys;
-  switch (mode_) {
-    case Mode::kPacket16:
-      ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      CastPackets(origins, directions, n, tmax, &ctx, movers, hits);
-      break;
-    case Mode::kSingle:
-      CastSingle(origins, directions, n, tmax, &ctx, movers, hits);
-      break;
-    case Mode::kStream:
-      ctx.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-      CastStream(origins, directions, n, tmax, &ctx, movers, hits);
-      break;
-  }
-}
-
 bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                          double tmax, double t) const {
   if (!(tmax > 0.0)) return false;
-  std::vector<PlacedMover> movers;
-  PlaceMovers(t, &movers);
+  MoverSlots movers(movers_);
   const Eigen::Vector3f dir = direction.cast<float>();
-  for (const PlacedMover& m : movers) {
-    float t_hit;
-    Eigen::Vector3f n;
-    if (IntersectMover(m, origin, dir, static_cast<float>(tmax), &t_hit, &n)) return true;
+  if (PlacedMover* placed = movers.At(t)) {
+    for (int i = 0; i < movers.count(); ++i) {
+      movers.NeedHeight(placed, i);
+      float t_hit;
+      Eigen::Vector3f n;
+      if (placed[i].Intersect(origin, dir, static_cast<float>(tmax), &t_hit, &n)) return true;
+    }
   }
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);

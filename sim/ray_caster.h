@@ -2,8 +2,8 @@
 //
 // Static opaque surfaces (terrain grid, boxes, cylinder prisms, tree trunks) are meshes in one
 // Embree scene; canopies and water are user geometries in the same scene (exact ellipsoid and
-// plane math in the callbacks); moving vehicles are intersected analytically per call, at
-// their pose at the call's time, and the nearer of the two results wins.
+// plane math in the callbacks); moving vehicles are intersected analytically per ray, at their
+// pose at the ray's time (sim/ray_caster_movers.h), and the nearer of the two results wins.
 #pragma once
 
 #include <embree3/rtcore.h>
@@ -17,6 +17,7 @@
 
 #include "sensor_models/ray_query.h"
 #include "sim/canopy_water_geometry.h"
+#include "sim/ray_caster_movers.h"
 #include "sim/scene.h"
 
 namespace galio {
@@ -24,7 +25,10 @@ namespace galio {
 // Defaults from a VLP-16 street scan of a city scene (one core, thread CPU time): 16-ray
 // packets ~10.5 M rays/s, rtcIntersect1M streams ~9.2 M, single rays ~6.0 M; build quality
 // made no measurable difference; robust traversal cost ~10 % and removed no leak in 580,000
-// scan rays (leaks need a ray exactly through a shared edge), so it is off by default.
+// scan rays (leaks need a ray exactly through a shared edge), so it is off by default. Packets
+// gain most when their rays travel together: 16 neighbouring azimuths of one laser ran at
+// ~24 M rays/s on the industrial scene, against ~10 M for the vertical fan of one firing
+// sequence (hence Vlp16Model's ray order).
 struct RayCasterConfig {
   int cylinder_sides = 16;               // [-] faces of the prism standing in for a cylinder
   std::string ray_mode = "packet16";     // how Cast calls Embree: packet16, single or stream
@@ -57,6 +61,11 @@ class RayCaster : public RayQuery {
   // a ray's index within the call is its key.
   void Cast(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n, double t,
             float tmax, const uint64_t* keys, RayHit* hits) const override;
+  // See RayQuery: ray i meets the movers where they are at times[i]. Rays go to Embree in
+  // packets of 16 consecutive rays, so callers put rays that travel together next to each other.
+  void CastAtTimes(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions,
+                   const double* times, int n, float tmax, const uint64_t* keys,
+                   RayHit* hits) const override;
   // Opaque: everything but water; canopies count as solid.
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double tmax,
                 double t) const override;
@@ -66,12 +75,18 @@ class RayCaster : public RayQuery {
 
  private:
   enum class Mode { kPacket16, kSingle, kStream };
-  // A mover's box at the time of one call: centre, heading, half extents.
-  struct PlacedMover {
-    Eigen::Vector3d centre;
-    float cos_yaw, sin_yaw;
-    Eigen::Vector3f half;
-    Material material;
+  // The rays of one call: ray k is at times[k], or at `time` when times is nullptr; its key is
+  // keys[k], or k when keys is nullptr.
+  struct Batch {
+    const Eigen::Vector3d* origins;
+    const Eigen::Vector3f* directions;
+    const double* times;
+    double time;
+    int n;
+    float tmax;
+    const uint64_t* keys;
+    double TimeOf(int k) const { return times ? times[k] : time; }
+    uint64_t KeyOf(int k) const { return keys ? keys[k] : static_cast<uint64_t>(k); }
   };
   struct DeviceDeleter {
     void operator()(RTCDeviceTy* d) const { rtcReleaseDevice(d); }
@@ -87,34 +102,27 @@ class RayCaster : public RayQuery {
   void ThrowOnError(const std::string& step) const;
   static void OnEmbreeError(void* user, RTCError code, const char* message);
 
+  // Fixed geometry ids, so a hit's geomID tells what was hit without a lookup.
+  static constexpr unsigned kTerrainGeom = 0;
+  static constexpr unsigned kObjectGeom = 1;
+  static constexpr unsigned kCanopyGeom = 2;
+  static constexpr unsigned kWaterGeom = 3;
   // Ray masks: GNSS line-of-sight rays skip water, LiDAR rays see everything.
   static constexpr unsigned kMaskOpaque = 1u;
   static constexpr unsigned kMaskWater = 2u;
   static constexpr unsigned kMaskAll = kMaskOpaque | kMaskWater;
 
-  void PlaceMovers(double t, std::vector<PlacedMover>* placed) const;
-  // Ray against one placed mover for t in (0, tmax): distance and world-frame outward normal.
-  static bool IntersectMover(const PlacedMover& m, const Eigen::Vector3d& origin,
-                             const Eigen::Vector3f& direction, float tmax, float* t,
-                             Eigen::Vector3f* normal);
-  // Turns Embree's answer for ray i into a RayHit, then lets a nearer mover override it.
-  void Finish(unsigned geom_id, unsigned prim_id, float tfar, const Eigen::Vector3f& ng,
-              const Eigen::Vector3d& origin, const Eigen::Vector3f& direction, float tmax,
-              uint64_t key, const std::vector<PlacedMover>& movers, RayHit* hit) const;
-  void CastPackets(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
-                   float tmax, CastContext* ctx, const std::vector<PlacedMover>& movers,
-                   RayHit* hits) const;
-  void CastSingle(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
-                  float tmax, CastContext* ctx, const std::vector<PlacedMover>& movers,
-                  RayHit* hits) const;
-  void CastStream(const Eigen::Vector3d* origins, const Eigen::Vector3f* directions, int n,
-                  float tmax, CastContext* ctx, const std::vector<PlacedMover>& movers,
-                  RayHit* hits) const;
+  void CastBatch(const Batch& batch, RayHit* hits) const;
+  // Turns Embree's answer for ray k into a RayHit, then lets a nearer mover override it.
+  void Finish(const Batch& batch, int k, unsigned geom_id, unsigned prim_id, float tfar,
+              const Eigen::Vector3f& ng, MoverSlots* movers, RayHit* hit) const;
+  void CastPackets(const Batch& batch, CastContext* ctx, MoverSlots* movers, RayHit* hits) const;
+  void CastSingle(const Batch& batch, CastContext* ctx, MoverSlots* movers, RayHit* hits) const;
+  void CastStream(const Batch& batch, CastContext* ctx, MoverSlots* movers, RayHit* hits) const;
 
   Mode mode_;
   int cylinder_sides_;
-  Terrain terrain_;  // mover heights
-  std::vector<MovingVehicle> movers_;
+  MoverSet movers_;
   std::vector<CanopyShape> canopies_;
   std::vector<WaterShape> water_;
   std::vector<Material> object_materials_;  // per triangle of the object mesh

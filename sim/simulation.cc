@@ -1,8 +1,14 @@
 #include "sim/simulation.h"
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <future>
+#include <optional>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "estimator/common/params_yaml.h"
 #include "estimator/geodesy/local_enu.h"
@@ -10,10 +16,13 @@
 #include "sensor_models/gnss/nmea_encoder.h"
 #include "sensor_models/gnss/utc_time.h"
 #include "sensor_models/random.h"
+#include "sim/dataset_pictures.h"
 #include "sim/dataset_writer.h"
 #include "sim/ray_caster.h"
-#include "sim/dataset_pictures.h"
 #include "sim/scene.h"
+#include "sim/simulation_lidar.h"
+#include "sim/truth_feed.h"
+#include "sim/vehicle_sim.h"
 
 namespace galio {
 namespace {
@@ -74,6 +83,86 @@ Trajectory ReferenceIns(const Se3Spline& spline, const ReferenceInsConfig& c, ui
   return out;
 }
 
+// IMU samples and NMEA epochs of a run, in time order, with how long they took to compute.
+struct ImuGnssRecord {
+  std::vector<ImuSample> imu;
+  std::vector<std::string> nmea;
+  int gnss_invalid = 0;
+  double wall_s = 0;
+};
+
+ImuGnssRecord SynthesizeImuGnss(const Se3Spline& truth, const SimConfig& config,
+                                const RayQuery& world, const LocalEnu& origin, double start_unix,
+                                uint64_t seed) {
+  const auto begin = Clock::now();
+  ImuGnssRecord out;
+  // IMU: specific force and angular rate from the spline's analytic derivatives.
+  ImuModel imu(config.imu, seed);
+  const Eigen::Vector3d gravity_world(0, 0, -kGravity);
+  for (double t = FirstTick(truth.min_time(), config.imu.rate_hz); t <= truth.max_time();
+       t = FirstTick(t + 0.5 / config.imu.rate_hz, config.imu.rate_hz)) {
+    const Se3Spline::Kinematics k = truth.Evaluate(t);
+    const Eigen::Matrix3d R_world_imu = k.T_world_body.rotation();
+    const Eigen::Vector3d specific_force = R_world_imu.transpose() * (k.a_world - gravity_world);
+    out.imu.push_back(imu.Measure(t, k.omega_body, specific_force));
+  }
+
+  // GNSS at whole UTC seconds, from the antenna on the lever arm.
+  GpsReceiverModel gps(config.gps, origin, start_unix, seed);
+  const double gps_period = 1.0 / config.gps.rate_hz;
+  const Eigen::Vector3d& lever_arm = config.extrinsics.gnss_lever_arm_m;
+  for (double t = gps.NextEpochTime(truth.min_time()); t <= truth.max_time();
+       t = gps.NextEpochTime(t + 0.5 * gps_period)) {
+    const Se3Spline::Kinematics k = truth.Evaluate(t);
+    const Eigen::Vector3d antenna = k.T_world_body * lever_arm;
+    const Eigen::Vector3d antenna_velocity =
+        k.v_world + k.T_world_body.rotation() * k.omega_body.cross(lever_arm);
+    const GpsEpoch epoch = gps.Measure(t, antenna, antenna_velocity, world);
+    out.nmea.push_back(EncodeNmea(epoch, start_unix + t));
+    if (!epoch.valid) ++out.gnss_invalid;
+  }
+  out.wall_s = Seconds(begin, Clock::now());
+  return out;
+}
+
+// What the drive task produces: the pose record, its spline, and what needs the whole truth:
+// the IMU and GNSS measurements, the truth's samples and the reference solution.
+struct DriveRecord {
+  Trajectory poses;
+  std::optional<Se3Spline> truth;
+  ImuGnssRecord imu_gnss;
+  Trajectory truth_samples, reference;
+  double wall_s = 0;          // drive and spline fit [s]
+  double wall_samples_s = 0;  // truth samples and reference [s]
+};
+
+// Drives the route, handing each pose to `feed` and closing it at the end (also on failure),
+// then fits the truth and derives the rest of the DriveRecord from it.
+DriveRecord DriveAndSense(const Scene& scene, const SimulationRequest& request,
+                          const RayQuery& world, const LocalEnu& origin, double start_unix,
+                          TruthFeed* feed, const std::function<void(double)>& progress) {
+  const auto begin = Clock::now();
+  DriveRecord r;
+  try {
+    r.poses = DriveRoute(scene, request.config.vehicle, request.duration_s, kTruthKnotSpacing,
+                         progress, [feed](const StampedPose& p) { feed->Append(p); });
+  } catch (...) {
+    feed->Close(false);
+    throw;
+  }
+  const bool enough = r.poses.size() >= 8;
+  feed->Close(enough);
+  if (!enough) throw std::runtime_error("the drive is too short to simulate sensors");
+  r.truth.emplace(FitTruth(r.poses));
+  r.wall_s = Seconds(begin, Clock::now());
+  r.imu_gnss = SynthesizeImuGnss(*r.truth, request.config, world, origin, start_unix, request.seed);
+  const auto samples_begin = Clock::now();
+  r.truth_samples = SampleTruth(*r.truth, request.config.ground_truth_rate_hz);
+  r.reference = ReferenceIns(*r.truth, request.config.reference, request.seed);
+  r.wall_samples_s = Seconds(samples_begin, Clock::now());
+  return r;
+}
+
 YAML::Node Vec(const Eigen::Vector3d& v) {
   YAML::Node n(YAML::NodeType::Sequence);
   for (int i = 0; i < 3; ++i) n.push_back(v[i]);
@@ -117,82 +206,85 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   // The writer checks the output folder before any work is done.
   DatasetWriter writer(request.out_dir, request.overwrite, request.kitti);
   const Scene scene = LoadScene(request.scene, request.seed);
+  const auto t_loaded = Clock::now();
 
-  // 1. Drive the route; its smooth pose record is the ground truth.
-  report("drive", 0);
-  const Trajectory poses = DriveRoute(scene, config.vehicle, request.duration_s,
-                                      kTruthKnotSpacing, [&](double f) { report("drive", 0.05 * f); });
-  if (poses.size() < 8) throw std::runtime_error("the drive is too short to simulate sensors");
-  const Se3Spline truth = FitTruth(poses);
-  const auto t_driven = Clock::now();
-  summary.wall_drive_s = Seconds(t_begin, t_driven);
-  summary.simulated_s = truth.max_time();
-  for (size_t i = 1; i < poses.size(); ++i) {
-    summary.route_length_m +=
-        (poses[i].T_world_body.translation() - poses[i - 1].T_world_body.translation()).norm();
-  }
-
-  // 2. IMU: specific force and angular rate from the spline's analytic derivatives.
-  report("imu", 0.05);
-  ImuModel imu(config.imu, request.seed);
-  const Eigen::Vector3d gravity_world(0, 0, -kGravity);
-  for (double t = FirstTick(truth.min_time(), config.imu.rate_hz); t <= truth.max_time();
-       t = FirstTick(t + 0.5 / config.imu.rate_hz, config.imu.rate_hz)) {
-    const Se3Spline::Kinematics k = truth.Evaluate(t);
-    const Eigen::Matrix3d R_world_imu = k.T_world_body.rotation();
-    const Eigen::Vector3d specific_force = R_world_imu.transpose() * (k.a_world - gravity_world);
-    writer.AddImu(imu.Measure(t, k.omega_body, specific_force));
-    ++summary.imu_samples;
-  }
-
-  // 3. GNSS at whole UTC seconds, from the antenna on the lever arm.
-  report("gnss", 0.07);
+  // 1. The world (the LiDAR needs it from the first revolution on, the GNSS later).
   const RayCaster world(scene);
   const LocalEnu origin(scene.origin.latitude, scene.origin.longitude, scene.origin.altitude);
-  GpsReceiverModel gps(config.gps, origin, start_unix, request.seed);
-  const double gps_period = 1.0 / config.gps.rate_hz;
-  const Eigen::Vector3d& lever_arm = config.extrinsics.gnss_lever_arm_m;
-  for (double t = gps.NextEpochTime(truth.min_time()); t <= truth.max_time();
-       t = gps.NextEpochTime(t + 0.5 * gps_period)) {
-    const Se3Spline::Kinematics k = truth.Evaluate(t);
-    const Eigen::Vector3d antenna = k.T_world_body * lever_arm;
-    const Eigen::Vector3d antenna_velocity =
-        k.v_world + k.T_world_body.rotation() * k.omega_body.cross(lever_arm);
-    const GpsEpoch epoch = gps.Measure(t, antenna, antenna_velocity, world);
-    writer.AddNmea(EncodeNmea(epoch, start_unix + t));
-    ++summary.gnss_epochs;
-    if (!epoch.valid) ++summary.gnss_invalid;
-  }
-  const auto t_sensors = Clock::now();
-  summary.wall_sensors_s = Seconds(t_driven, t_sensors);
-
-  // 4. LiDAR: every firing from the pose at its own time, so motion distortion is real.
   const Vlp16Model lidar(config.lidar, request.seed);
   const Eigen::Isometry3d T_imu_lidar = config.extrinsics.T_imu_lidar();
-  const auto T_world_lidar = [&](double t) { return truth.Pose(t) * T_imu_lidar; };
-  const double period = lidar.period_s();
-  const int revolutions =
-      static_cast<int>(std::floor((truth.max_time() - config.lidar_start_s) / period));
-  const int picture_revolution = std::max(0, revolutions / 3);
-  LidarScan picture;
-  for (int k = 0; k < revolutions; ++k) {
-    const double t_start = config.lidar_start_s + k * period;
-    LidarScan scan = lidar.Scan(k, t_start, T_world_lidar, world, request.threads);
-    writer.AddScan(k, scan);
-    summary.points += static_cast<int64_t>(scan.points.size());
-    if (k == picture_revolution) picture = std::move(scan);
-    report("lidar", 0.1 + 0.85 * (k + 1) / std::max(1, revolutions));
+  TruthFeed feed(kTruthKnotSpacing, config.lidar_start_s, lidar.period_s());
+  const auto t_world = Clock::now();
+
+  // 2. Drive the route (its smooth pose record is the ground truth), then the IMU and GNSS;
+  // 3. the LiDAR: every firing from the pose at its own time, so motion distortion is real.
+  // With one thread these run one after the other; with more the drive has a thread of its
+  // own and the LiDAR follows it revolution by revolution.
+  const auto write_scan = [&](int k, const LidarScan& scan) { writer.AddScan(k, scan); };
+  DriveRecord record;
+  LidarStageResult scans;
+  if (request.threads <= 1) {
+    report("drive", 0);
+    record = DriveAndSense(scene, request, world, origin, start_unix, &feed,
+                           [&](double f) { report("drive", 0.05 * f); });
+    const auto t_lidar_begin = Clock::now();
+    const int revolutions = feed.Revolutions();
+    scans = RunLidarStage(feed, lidar, T_imu_lidar, world, 1, write_scan, [&](int k) {
+      report("lidar", 0.1 + 0.85 * (k + 1) / std::max(1, revolutions));
+    });
+    summary.wall_lidar_s = Seconds(t_lidar_begin, Clock::now());
+  } else {
+    std::atomic<double> drive_fraction{0.0};
+    auto pending = std::async(std::launch::async, [&] {
+      return DriveAndSense(scene, request, world, origin, start_unix, &feed,
+                           [&](double f) { drive_fraction = f; });
+    });
+    const auto t_lidar_begin = Clock::now();
+    scans = RunLidarStage(feed, lidar, T_imu_lidar, world, request.threads, write_scan, [&](int k) {
+      // The total is known only once the drive has ended: estimate it.
+      const double f = std::max(drive_fraction.load(), 0.01);
+      const double total = std::max(k + 1.0, feed.Revolutions() / f);
+      report("drive+lidar", 0.05 + 0.9 * (k + 1) / total);
+    });
+    summary.wall_lidar_s = Seconds(t_lidar_begin, Clock::now());
+    record = pending.get();
   }
-  summary.revolutions = revolutions;
-  const auto t_lidar = Clock::now();
-  summary.wall_lidar_s = Seconds(t_sensors, t_lidar);
+  const Se3Spline& truth = *record.truth;
+  summary.wall_drive_s = Seconds(t_begin, t_loaded) + record.wall_s;
+  summary.simulated_s = truth.max_time();
+  for (size_t i = 1; i < record.poses.size(); ++i) {
+    summary.route_length_m += (record.poses[i].T_world_body.translation() -
+                               record.poses[i - 1].T_world_body.translation())
+                                  .norm();
+  }
+  summary.revolutions = scans.revolutions;
+  summary.points = scans.points;
+
+  // 4. The IMU and GNSS files.
+  const auto t_imu_written = Clock::now();
+  const ImuGnssRecord& imu_gnss = record.imu_gnss;
+  for (const ImuSample& sample : imu_gnss.imu) writer.AddImu(sample);
+  for (const std::string& sentences : imu_gnss.nmea) writer.AddNmea(sentences);
+  summary.imu_samples = static_cast<int>(imu_gnss.imu.size());
+  summary.gnss_epochs = static_cast<int>(imu_gnss.nmea.size());
+  summary.gnss_invalid = imu_gnss.gnss_invalid;
+  const auto t_written = Clock::now();
+  // Building the world, computing and writing (the computing overlapped the LiDAR when
+  // threads > 1).
+  summary.wall_sensors_s =
+      Seconds(t_loaded, t_world) + imu_gnss.wall_s + Seconds(t_imu_written, t_written);
 
   // 5. Truth, reference and pictures.
-  const Trajectory truth_samples = SampleTruth(truth, config.ground_truth_rate_hz);
+  const Trajectory& truth_samples = record.truth_samples;
   writer.WriteGroundTruth(truth_samples);
-  writer.WriteReferenceIns(ReferenceIns(truth, config.reference, request.seed));
+  writer.WriteReferenceIns(record.reference);
   if (request.render) {
     report("render", 0.96);
+    // The picture's revolution simulated once more: the same scan as in the dataset.
+    LidarScan picture;
+    if (summary.revolutions > 0) {
+      ScanRevolution(feed, summary.revolutions / 3, lidar, T_imu_lidar, world, &picture);
+    }
     try {
       RenderDatasetPictures(scene, truth_samples, picture, writer.StagedPath("scene_top.png"),
                             writer.StagedPath("lidar_scan.png"));
@@ -201,7 +293,7 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
       summary.render_error = e.what();
     }
   }
-  summary.wall_render_s = Seconds(t_lidar, Clock::now());
+  summary.wall_render_s = record.wall_samples_s + Seconds(t_written, Clock::now());
 
   // 6. meta.yaml last: it describes what was written.
   YAML::Node meta;
@@ -219,7 +311,7 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   meta["frames"]["body"] = "IMU frame (x forward, y left, z up); ground_truth.tum is its pose";
   meta["frames"]["lidar"] = "VLP-16 frame (x forward, y left, z up)";
   meta["rates_hz"]["imu"] = config.imu.rate_hz;
-  meta["rates_hz"]["lidar"] = 1.0 / period;
+  meta["rates_hz"]["lidar"] = 1.0 / lidar.period_s();
   meta["rates_hz"]["gnss"] = config.gps.rate_hz;
   meta["rates_hz"]["ground_truth"] = config.ground_truth_rate_hz;
   meta["rates_hz"]["reference_ins"] = config.reference.rate_hz;

@@ -12,13 +12,17 @@ namespace galio {
 struct SimulationRequest {
   std::string scene = "industrial";  // scene name or YAML path
   uint64_t seed = 1;
-  double duration_s = 0;             // <= 0: the whole route
+  double duration_s = 0;  // <= 0: the whole route
   SimConfig config;
   std::string out_dir;
   bool overwrite = false;
-  bool kitti = false;                // also write the KITTI-odometry export
-  bool render = true;                // scene_top.png and lidar_scan.png
-  int threads = 1;                   // ray-casting threads; output does not depend on it
+  bool kitti = false;  // also write the KITTI-odometry export
+  bool render = true;  // scene_top.png and lidar_scan.png
+  // 1: every stage in turn on the calling thread. More: the drive (then the IMU, GNSS and
+  // truth files' contents) on a thread of its own, followed revolution by revolution by this
+  // many LiDAR workers, while the calling thread writes the scans. The output does not depend
+  // on it.
+  int threads = 1;
 };
 
 struct SimulationSummary {
@@ -28,10 +32,12 @@ struct SimulationSummary {
   int64_t points = 0;
   int imu_samples = 0;
   int gnss_epochs = 0;
-  int gnss_invalid = 0;       // epochs without a fix
+  int gnss_invalid = 0;  // epochs without a fix
+  // Wall-clock time by stage [s]. With threads > 1 the drive, the IMU and GNSS and the truth
+  // samples run while the LiDAR does, so the stages add up to more than the total.
   double wall_drive_s = 0, wall_sensors_s = 0, wall_lidar_s = 0, wall_render_s = 0,
-         wall_total_s = 0;     // wall-clock time by stage [s]
-  std::string render_error;   // why pictures are missing, when they are
+         wall_total_s = 0;
+  std::string render_error;  // why pictures are missing, when they are
 };
 
 // Progress: stage name and overall fraction in [0, 1].

@@ -155,6 +155,13 @@ bool VehicleSim::Step() {
 std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& config,
                                     double duration_s, double record_dt_s,
                                     const std::function<void(double fraction)>& progress) {
+  return DriveRoute(scene, config, duration_s, record_dt_s, progress, {});
+}
+
+std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& config,
+                                    double duration_s, double record_dt_s,
+                                    const std::function<void(double fraction)>& progress,
+                                    const std::function<void(const StampedPose&)>& on_pose) {
   if (!(record_dt_s > 0)) throw std::runtime_error("record_dt_s must be > 0");
   VehicleSim sim(scene, config);
   const double cruise = CruiseSpeed(scene, config);
@@ -166,6 +173,7 @@ std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& con
   std::vector<StampedPose> poses;
   poses.reserve(static_cast<size_t>((time_limit - t_first) / record_dt_s) + 2);
 
+  RouteProximity near_route(scene.route);
   double t_prev = sim.time();
   Eigen::Isometry3d T_prev = sim.T_world_body();
   double reported = -1;
@@ -177,6 +185,7 @@ std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& con
       if (t_next > t + 1e-12 || (duration_s > 0 && t_next > duration_s + 1e-12)) break;
       const double f = t > t_prev ? std::clamp((t_next - t_prev) / (t - t_prev), 0.0, 1.0) : 1.0;
       poses.push_back({t_next, Interpolate(T_prev, T, f)});
+      if (on_pose) on_pose(poses.back());
     }
     t_prev = t;
     T_prev = T;
@@ -187,7 +196,7 @@ std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& con
                                "' within " + std::to_string(time_limit) + " s");
     }
     if (sim.phase() == VehicleSim::Phase::kDrive &&
-        DistanceToRoute(scene.route, T.translation().head<2>()) > 5.0) {
+        !near_route.Within(T.translation().head<2>(), 5.0)) {
       throw std::runtime_error("vehicle left the route of scene '" + scene.name +
                                "' at t = " + std::to_string(t) + " s");
     }

@@ -99,5 +99,11 @@ class VehicleSim {
 std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& config,
                                     double duration_s, double record_dt_s,
                                     const std::function<void(double fraction)>& progress);
+// The same, handing every pose to `on_pose` (may be empty) as soon as it is recorded, for
+// consumers that run beside the drive.
+std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& config,
+                                    double duration_s, double record_dt_s,
+                                    const std::function<void(double fraction)>& progress,
+                                    const std::function<void(const StampedPose&)>& on_pose);
 
 }  // namespace galio
