@@ -35,7 +35,7 @@ for scene in "${scenes[@]}"; do
     rss=$(awk -F': ' '/Maximum resident set size/ {printf "%.0f", $2/1024}' "$work/time.txt")
     echo "== $scene (seed $seed, ${duration%.*} s), $mode"
     $galio evaluate --truth "$data/ground_truth.tum" --estimate "$run/trajectory.tum" \
-      --align se3 --segment 100 | grep -E "RPE|mean|max|translation|rotation" | sed 's/^/   /'
+      --align se3 --segment 100 | grep -E "position|rotation \[|L = " | sed 's/^/   /'
     echo "   per revolution: $(stats "$run/timing.csv"); whole run ${wall} s wall," \
          "$(awk -v d="$duration" -v w="$wall" 'BEGIN {printf "%.1fx real time", d / w}'); peak memory ${rss} MiB"
   done
