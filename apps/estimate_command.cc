@@ -25,6 +25,7 @@ struct EstimateOptions {
   bool no_imu = false;
   bool overwrite = false;
   bool print_config = false;
+  double duration_s = 0;
 };
 
 FILE* OpenOrThrow(const std::string& path) {
@@ -70,7 +71,10 @@ void Run(const EstimateOptions& o) {
   ProgressBar bar("estimate");
   const std::vector<ImuSample>& imu = dataset.imu();
   size_t next_imu = 0;
-  const size_t n = dataset.scans().size();
+  size_t n = dataset.scans().size();
+  if (o.duration_s > 0) {
+    while (n > 0 && dataset.scans()[n - 1].t_end > dataset.scans().front().t_start + o.duration_s) --n;
+  }
   for (size_t i = 0; i < n; ++i) {
     const LidarScan scan = dataset.LoadScan(i);
     // The IMU up to (and one sample past) the scan's last firing.
@@ -110,6 +114,9 @@ void AddEstimateCommand(CLI::App* app) {
   cmd->add_option("--set", options->sets, "override a parameter: key=value (repeatable)");
   cmd->add_flag("--no-gps", options->no_gps, "LiDAR-inertial odometry only, no GPS");
   cmd->add_flag("--no-imu", options->no_imu, "LiDAR-only odometry (same as --set use_imu=false)");
+  cmd->add_option("--duration", options->duration_s,
+                  "process only the first SECONDS of the dataset (default: all)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--overwrite", options->overwrite, "replace RUN if it exists");
   cmd->add_flag("--print-config", options->print_config,
                 "print every parameter with its value, unit and range, then exit");

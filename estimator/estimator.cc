@@ -216,12 +216,27 @@ void Estimator::DeskewFeatures(const ScanFeatures& features, const ScanMotion& m
       out->push_back(deskewer_.ToReference(motion, T_ref_world, f.p, t_start + f.time));
     }
   };
-  convert(features.edges, &for_registration->edges);
-  convert(features.surfaces, &for_registration->surfaces);
-  convert(features.ground, &for_registration->ground);
-  for_map->edges = for_registration->edges;
-  for_map->ground = for_registration->ground;
+  convert(features.edges, &for_map->edges);
   convert(features.surfaces_less_flat, &for_map->surfaces);
+  convert(features.ground, &for_map->ground);
+  for_registration->edges = for_map->edges;
+  if (config_.register_less_flat) {
+    for_registration->surfaces = for_map->surfaces;
+  } else {
+    convert(features.surfaces, &for_registration->surfaces);
+  }
+  // Thousands of road points add cost, not information: subsample them evenly.
+  const size_t n_ground = for_map->ground.size();
+  const size_t max_ground = static_cast<size_t>(config_.max_ground_features);
+  for_registration->ground.clear();
+  if (n_ground <= max_ground) {
+    for_registration->ground = for_map->ground;
+  } else if (max_ground > 0) {
+    for_registration->ground.reserve(max_ground);
+    for (size_t k = 0; k < max_ground; ++k) {
+      for_registration->ground.push_back(for_map->ground[k * n_ground / max_ground]);
+    }
+  }
 }
 
 void Estimator::UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu) {

@@ -16,6 +16,8 @@ namespace galio {
 
 struct EstimatorConfig {
   bool use_imu = true;  // false: LiDAR-only odometry (constant-velocity prediction), for comparison
+  int max_ground_features = 800;  // ground points registered per scan (evenly subsampled) [-]
+  bool register_less_flat = false;  // register the denser "less flat" surface set [-]
   ImuNoiseConfig imu;
   InitializationConfig init;
   FeatureExtractionConfig features;
@@ -27,6 +29,10 @@ struct EstimatorConfig {
   template <class V>
   void VisitParams(V& v) {
     v.Bool("use_imu", &use_imu, "fuse the IMU (false: LiDAR-only odometry)");
+    v.Int("max_ground_features", &max_ground_features, "", 0, 1000000,
+          "ground points registered per scan; the road constrains only 3 dof, so a few hundred do");
+    v.Bool("register_less_flat", &register_less_flat,
+           "register the denser less-flat surface set instead of the flattest points");
     v.Group("imu", &imu);
     v.Group("init", &init);
     v.Group("features", &features);
