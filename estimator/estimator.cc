@@ -28,7 +28,7 @@ Vector6d TwistBetween(const NavState& from, const NavState& to) {
 }
 
 // Moving start: LiDAR-only scans before the IMU takes over (velocity comes from them).
-constexpr int kBootstrapScans = 3;
+constexpr int kBootstrapScans = 10;
 
 }  // namespace
 
@@ -83,6 +83,7 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
 
   // 4. Sliding window (IMU + LiDAR), or LiDAR alone.
   NavState next = predicted;
+  bool map_rebuilt = false;
   const bool fuse = config_.use_imu && bootstrap_scans_ == 0;
   if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
@@ -96,9 +97,13 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
     if (reg.success) next.T_world_imu = reg.T_world_imu;
     next.v_world = (next.T_world_imu.translation() - state_.T_world_imu.translation()) /
                    (scan.t_end - state_.t);
-    if (config_.use_imu && --bootstrap_scans_ == 0) {
-      // The IMU takes over with the LiDAR's velocity.
-      window_.Add(next, std::nullopt, std::nullopt, Eigen::Matrix<double, 6, 6>::Zero());
+    if (config_.use_imu) {
+      next.t = scan.t_end;
+      bootstrap_.push_back({next, map_set});
+      if (--bootstrap_scans_ == 0) {
+        next = FinishBootstrap();
+        map_rebuilt = true;
+      }
     }
   }
   next.t = scan.t_end;
@@ -107,7 +112,7 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   const auto t_window = Clock::now();
 
   // 5. Map.
-  if (reg.success) UpdateMap(map_set, state_.T_world_imu);
+  if (reg.success && !map_rebuilt) UpdateMap(map_set, state_.T_world_imu);
   TrimImu();
 
   out.state = state_;
@@ -147,10 +152,54 @@ bool Estimator::Initialize(const LidarScan& scan, ScanEstimate* out) {
   DeskewFeatures(features, ScanMotion::Static(state_.T_world_imu, scan.t_start, scan.t_end),
                  scan.t_end, &registration_set, &map_set);
   UpdateMap(map_set, state_.T_world_imu);
+  if (bootstrap_scans_ > 0) bootstrap_.push_back({state_, map_set});
   initialized_ = true;
   out->state = state_;
   out->status = EstimatorStatus::kInitializing;
   return true;
+}
+
+NavState Estimator::FinishBootstrap() {
+  // Gravity in the bootstrap frame from velocity change: over [t_i, t_j],
+  //   v_j - v_i = g (t_j - t_i) + R_i dv_ij   (dv_ij: preintegrated specific force),
+  // with velocities from the LiDAR positions by central differences.
+  const size_t n = bootstrap_.size();
+  auto velocity = [&](size_t k) {
+    const NavState& a = bootstrap_[k - 1].state;
+    const NavState& b = bootstrap_[k + 1].state;
+    return Eigen::Vector3d((b.T_world_imu.translation() - a.T_world_imu.translation()) /
+                           (b.t - a.t));
+  };
+  const NavState& si = bootstrap_[1].state;
+  const NavState& sj = bootstrap_[n - 2].state;
+  const PreintegratedImu pre = PreintegrateBetween(imu_, si.t, sj.t, config_.imu,
+                                                   Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
+  const Eigen::Vector3d g_est =
+      (velocity(n - 2) - velocity(1) - si.T_world_imu.rotation() * pre.delta_v()) / (sj.t - si.t);
+  // The rotation (about the origin, zero yaw change) that turns g_est to -z.
+  Eigen::Matrix3d R_fix =
+      Eigen::Quaterniond::FromTwoVectors(-g_est.normalized(), Eigen::Vector3d::UnitZ())
+          .toRotationMatrix();
+  const double yaw = std::atan2(R_fix(1, 0), R_fix(0, 0));
+  R_fix = Eigen::AngleAxisd(-yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix() * R_fix;
+  Eigen::Isometry3d T_fix = Eigen::Isometry3d::Identity();
+  T_fix.linear() = R_fix;
+  // Re-seed the map with the corrected poses.
+  map_.Clear();
+  for (BootstrapFrame& f : bootstrap_) {
+    f.state.T_world_imu = T_fix * f.state.T_world_imu;
+    map_.InsertScan(f.map_features, f.state.T_world_imu);
+  }
+  NavState next = bootstrap_.back().state;
+  next.v_world = R_fix * velocity(n - 2);
+  next.gyro_bias.setZero();
+  next.accel_bias.setZero();
+  // The previous state (for this scan's bookkeeping) lives in the corrected frame too.
+  state_.T_world_imu = T_fix * state_.T_world_imu;
+  state_.v_world = R_fix * state_.v_world;
+  window_.Add(next, std::nullopt, std::nullopt, Eigen::Matrix<double, 6, 6>::Zero());
+  bootstrap_.clear();
+  return next;
 }
 
 ScanMotion Estimator::PredictMotion(const LidarScan& scan, NavState* predicted) const {

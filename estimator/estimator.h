@@ -59,6 +59,14 @@ class Estimator {
                       FeatureCloud* for_registration, FeatureCloud* for_map) const;
   void UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu);
   void TrimImu();
+  // Moving start: gravity from the LiDAR-only revolutions and the IMU, frame and map corrected.
+  NavState FinishBootstrap();
+
+  struct BootstrapFrame {
+    NavState state;
+    FeatureCloud map_features;  // body frame
+  };
+  std::vector<BootstrapFrame> bootstrap_;
 
   EstimatorConfig config_;
   Eigen::Isometry3d T_imu_lidar_;
@@ -72,7 +80,7 @@ class Estimator {
   bool initialized_ = false;
   NavState state_;
   std::optional<NavState> previous_state_;  // the state one scan earlier (velocity, CV model)
-  int bootstrap_scans_ = 0;  // moving start: scans run LiDAR-only until velocity is known
+  int bootstrap_scans_ = 0;  // moving start: LiDAR-only revolutions left before the IMU joins
 };
 
 }  // namespace galio

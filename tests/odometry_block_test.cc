@@ -24,10 +24,14 @@ class OdometryBlockTest : public ::testing::Test {
     SimulationRequest request;
     request.scene = "block";
     request.seed = 4;
-    request.duration_s = 40;  // 3 s static start, then ~100 m around the block
+    request.duration_s = 40;  // 3 s static start, then ~190 m around the block
     request.render = false;
     request.out_dir = (*dir_ / "data").string();
     request.threads = 2;
+    RunSimulation(request, nullptr);
+    // The same drive without the static start: the car pulls away at t = 0.
+    request.config.vehicle.static_start_s = 0;
+    request.out_dir = (*dir_ / "moving").string();
     RunSimulation(request, nullptr);
   }
   static void TearDownTestSuite() {
@@ -35,8 +39,8 @@ class OdometryBlockTest : public ::testing::Test {
     delete dir_;
   }
 
-  static Trajectory Run(const EstimatorConfig& config) {
-    const DatasetReader data((*dir_ / "data").string());
+  static Trajectory Run(const EstimatorConfig& config, const std::string& name = "data") {
+    const DatasetReader data((*dir_ / name).string());
     Estimator estimator(config, data.info().T_imu_lidar);
     Trajectory out;
     size_t next = 0;
@@ -84,6 +88,21 @@ TEST_F(OdometryBlockTest, LidarOnlyAlsoTracks) {
   const EvaluationResult r = EvaluateTrajectory(truth, estimate, ec);
   std::printf("LiDAR only: position error mean %.3f m, max %.3f m\n", r.position_error_m.mean,
               r.position_error_m.max);
+  EXPECT_LT(r.position_error_m.max, 0.2 + 0.01 * r.path_length_m);
+}
+
+TEST_F(OdometryBlockTest, MovingStartInitialises) {
+  const Trajectory estimate = Run(EstimatorConfig(), "moving");
+  const Trajectory truth = ReadTum((*dir_ / "moving" / "ground_truth.tum").string());
+  EvaluationConfig ec;
+  ec.alignment = "se3";
+  const EvaluationResult r = EvaluateTrajectory(truth, estimate, ec);
+  std::printf("moving start: path %.1f m, position error mean %.3f m, max %.3f m\n",
+              r.path_length_m, r.position_error_m.mean, r.position_error_m.max);
+  ASSERT_GT(r.path_length_m, 100.0);
+  // Gravity comes from one second of LiDAR-only motion and the IMU, good to a few tenths of a
+  // degree; a tilt of 0.3 deg leaks 0.05 m/s^2 into the horizontal until the window's bias
+  // estimate absorbs it, which stays within ~1 % of the distance driven.
   EXPECT_LT(r.position_error_m.max, 0.2 + 0.01 * r.path_length_m);
 }
 
