@@ -85,11 +85,19 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   NavState next = predicted;
   bool map_rebuilt = false;
   const bool fuse = config_.use_imu && bootstrap_scans_ == 0;
+  // Failure detection: a registration that jumps away from the IMU prediction matched the
+  // wrong structure; the IMU carries this revolution instead.
+  bool accepted = reg.success;
+  if (fuse && reg.success) {
+    const Eigen::Isometry3d d = predicted.T_world_imu.inverse() * reg.T_world_imu;
+    accepted = d.translation().norm() < config_.gate_translation_m &&
+               Eigen::AngleAxisd(d.rotation()).angle() < config_.gate_rotation_deg * M_PI / 180.0;
+  }
   if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
     window_.Add(predicted, std::move(imu),
-                reg.success ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
+                accepted ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
                 reg.information);
     window_.Optimize();
     next = window_.newest();
@@ -112,11 +120,11 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   const auto t_window = Clock::now();
 
   // 5. Map.
-  if (reg.success && !map_rebuilt) UpdateMap(map_set, state_.T_world_imu);
+  if (accepted && !map_rebuilt) UpdateMap(map_set, state_.T_world_imu);
   TrimImu();
 
   out.state = state_;
-  out.status = !reg.success                ? EstimatorStatus::kRegistrationFailed
+  out.status = !accepted                   ? EstimatorStatus::kRegistrationFailed
                : reg.degeneracy.degenerate ? EstimatorStatus::kDegenerate
                                            : EstimatorStatus::kTracking;
   out.edges = static_cast<int>(registration_set.edges.size());

@@ -18,6 +18,8 @@ struct EstimatorConfig {
   bool use_imu = true;  // false: LiDAR-only odometry (constant-velocity prediction), for comparison
   int max_ground_features = 800;  // ground points registered per scan (evenly subsampled) [-]
   bool register_less_flat = false;  // register the denser "less flat" surface set [-]
+  double gate_translation_m = 0.5;  // registrations farther than this from the IMU prediction
+  double gate_rotation_deg = 2.0;   // (or turned more) are rejected as wrong matches
   ImuNoiseConfig imu;
   InitializationConfig init;
   FeatureExtractionConfig features;
@@ -31,6 +33,10 @@ struct EstimatorConfig {
     v.Bool("use_imu", &use_imu, "fuse the IMU (false: LiDAR-only odometry)");
     v.Int("max_ground_features", &max_ground_features, "", 0, 1000000,
           "ground points registered per scan; the road constrains only 3 dof, so a few hundred do");
+    v.Double("gate_translation_m", &gate_translation_m, "m", 0.01, 1000,
+             "reject a registration this far from the IMU prediction");
+    v.Double("gate_rotation_deg", &gate_rotation_deg, "deg", 0.01, 180,
+             "reject a registration turned this far from the IMU prediction");
     v.Bool("register_less_flat", &register_less_flat,
            "register the denser less-flat surface set instead of the flattest points");
     v.Group("imu", &imu);
