@@ -4,13 +4,11 @@
 #include <cstdio>
 #include <memory>
 
-#include <yaml-cpp/yaml.h>
-
+#include "apps/config_loading.h"
 #include "apps/progress_bar.h"
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/staged_directory.h"
 #include "drivers/files/tum_io.h"
-#include "estimator/common/params_yaml.h"
 #include "estimator/estimator.h"
 
 namespace galio {
@@ -37,16 +35,7 @@ FILE* OpenOrThrow(const std::string& path) {
 void Run(const EstimateOptions& o) {
   EstimatorConfig config;
   ParamSet params = ParamSet::Of(&config);
-  if (!o.config_file.empty()) {
-    YAML::Node node;
-    try {
-      node = YAML::LoadFile(o.config_file);
-    } catch (const YAML::Exception& e) {
-      throw ConfigError("config file '" + o.config_file + "': " + e.what());
-    }
-    ApplyYaml(node, o.config_file, &params);
-  }
-  for (const std::string& s : o.sets) params.SetAssignment(s);
+  LoadParams(o.config_file, o.sets, &params);
   if (o.no_imu) config.use_imu = false;
   if (o.print_config) {
     std::printf("%s", params.Describe().c_str());

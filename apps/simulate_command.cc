@@ -5,10 +5,8 @@
 #include <memory>
 #include <thread>
 
-#include <yaml-cpp/yaml.h>
-
+#include "apps/config_loading.h"
 #include "apps/progress_bar.h"
-#include "estimator/common/params_yaml.h"
 #include "sim/simulation.h"
 
 namespace galio {
@@ -31,16 +29,7 @@ struct SimulateOptions {
 void Run(const SimulateOptions& o) {
   SimulationRequest request;
   ParamSet params = ParamSet::Of(&request.config);
-  if (!o.config_file.empty()) {
-    YAML::Node node;
-    try {
-      node = YAML::LoadFile(o.config_file);
-    } catch (const YAML::Exception& e) {
-      throw ConfigError("config file '" + o.config_file + "': " + e.what());
-    }
-    ApplyYaml(node, o.config_file, &params);
-  }
-  for (const std::string& s : o.sets) params.SetAssignment(s);
+  LoadParams(o.config_file, o.sets, &params);
   if (o.print_config) {
     std::cout << params.Describe();
     return;

@@ -1,6 +1,8 @@
 // `galio evaluate` end to end on small TUM files written here: the report, the JSON (read back
 // with yaml-cpp, JSON being YAML) and exit status 2 with a message for each kind of bad input.
 #include <gtest/gtest.h>
+
+#include "tests/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -17,22 +19,8 @@ namespace galio {
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-Result Galio(const std::string& args) {
-  const std::string cmd = std::string(GALIO_BINARY) + " " + args + " 2>&1";
-  Result r{-1, ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof(buffer), pipe)) r.output.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using test_cli::Galio;
+using test_cli::Result;
 
 // A turning drive at about 3 m/s, 10 Hz for 60 s.
 Trajectory Drive(double t0, double shift_z) {

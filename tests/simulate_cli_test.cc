@@ -2,6 +2,8 @@
 // errors with a non-zero exit for bad input.
 #include <gtest/gtest.h>
 
+#include "tests/cli_runner.h"
+
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -17,22 +19,8 @@ namespace galio {
 namespace {
 namespace fs = std::filesystem;
 
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
-
-Result Galio(const std::string& args) {
-  const std::string cmd = std::string(GALIO_BINARY) + " " + args + " 2>&1";
-  Result r{-1, ""};
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  char buffer[4096];
-  while (size_t n = fread(buffer, 1, sizeof(buffer), pipe)) r.output.append(buffer, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
-}
+using test_cli::Galio;
+using test_cli::Result;
 
 std::string ReadFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
