@@ -93,12 +93,29 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
     accepted = d.translation().norm() < config_.gate_translation_m &&
                Eigen::AngleAxisd(d.rotation()).angle() < config_.gate_rotation_deg * M_PI / 180.0;
   }
+  // Zhang et al.'s remedy for degeneracy: the registration says nothing along the directions
+  // it cannot observe, so the IMU alone decides them.
+  Eigen::Matrix<double, 6, 6> information = reg.information;
+  if (config_.project_degenerate) {
+    Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Identity();
+    for (const Eigen::Vector3d& u : reg.degeneracy.degenerate_translation) {
+      Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
+      e.head<3>() = u.normalized();
+      P -= e * e.transpose();
+    }
+    for (const Eigen::Vector3d& u : reg.degeneracy.degenerate_rotation) {
+      Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
+      e.tail<3>() = u.normalized();
+      P -= e * e.transpose();
+    }
+    information = P.transpose() * information * P;
+  }
   if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
     window_.Add(predicted, std::move(imu),
                 accepted ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
-                reg.information);
+                information);
     window_.Optimize();
     next = window_.newest();
   } else {

@@ -18,6 +18,7 @@ struct EstimatorConfig {
   bool use_imu = true;  // false: LiDAR-only odometry (constant-velocity prediction), for comparison
   int max_ground_features = 800;  // ground points registered per scan (evenly subsampled) [-]
   bool register_less_flat = false;  // register the denser "less flat" surface set [-]
+  bool project_degenerate = true;  // drop the registration's information along degenerate axes
   double gate_translation_m = 0.5;  // registrations farther than this from the IMU prediction
   double gate_rotation_deg = 2.0;   // (or turned more) are rejected as wrong matches
   ImuNoiseConfig imu;
@@ -33,6 +34,8 @@ struct EstimatorConfig {
     v.Bool("use_imu", &use_imu, "fuse the IMU (false: LiDAR-only odometry)");
     v.Int("max_ground_features", &max_ground_features, "", 0, 1000000,
           "ground points registered per scan; the road constrains only 3 dof, so a few hundred do");
+    v.Bool("project_degenerate", &project_degenerate,
+           "remove the registration's information along degenerate directions");
     v.Double("gate_translation_m", &gate_translation_m, "m", 0.01, 1000,
              "reject a registration this far from the IMU prediction");
     v.Double("gate_rotation_deg", &gate_rotation_deg, "deg", 0.01, 180,
