@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "estimator/geometry/so3.h"
 #include "estimator/imu/imu_preintegration.h"
@@ -78,7 +79,17 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   DeskewFeatures(features, motion, scan.t_end, &registration_set, &map_set);
 
   // 3. Register against the local map.
-  const ScanToMapResult reg = registration_.Register(registration_set, predicted.T_world_imu, map_);
+  // With the IMU, its prediction is a prior of the registration: what the features leave
+  // open stays where the IMU says (the open harbor), instead of sliding to a wrong match.
+  PosePrior prior;
+  prior.T_prior = predicted.T_world_imu;
+  Eigen::Matrix<double, 6, 1> prior_info;
+  prior_info << Eigen::Vector3d::Constant(std::pow(config_.prior_translation_sigma_m, -2)),
+      Eigen::Vector3d::Constant(std::pow(config_.prior_rotation_sigma_deg * M_PI / 180.0, -2));
+  prior.information = prior_info.asDiagonal();
+  const bool use_prior = config_.use_imu && bootstrap_scans_ == 0 && config_.registration_prior;
+  const ScanToMapResult reg = registration_.Register(registration_set, predicted.T_world_imu, map_,
+                                                     use_prior ? &prior : nullptr);
   const auto t_registered = Clock::now();
 
   // 4. Sliding window (IMU + LiDAR), or LiDAR alone.

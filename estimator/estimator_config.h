@@ -18,6 +18,9 @@ struct EstimatorConfig {
   bool use_imu = true;  // false: LiDAR-only odometry (constant-velocity prediction), for comparison
   int max_ground_features = 800;  // ground points registered per scan (evenly subsampled) [-]
   bool register_less_flat = false;  // register the denser "less flat" surface set [-]
+  bool registration_prior = true;   // the IMU prediction regularises the registration
+  double prior_translation_sigma_m = 0.05;  // its confidence per axis [m]
+  double prior_rotation_sigma_deg = 0.2;    // and per axis [deg]
   bool project_degenerate = true;  // drop the registration's information along degenerate axes
   double gate_translation_m = 0.5;  // registrations farther than this from the IMU prediction
   double gate_rotation_deg = 2.0;   // (or turned more) are rejected as wrong matches
@@ -34,6 +37,12 @@ struct EstimatorConfig {
     v.Bool("use_imu", &use_imu, "fuse the IMU (false: LiDAR-only odometry)");
     v.Int("max_ground_features", &max_ground_features, "", 0, 1000000,
           "ground points registered per scan; the road constrains only 3 dof, so a few hundred do");
+    v.Bool("registration_prior", &registration_prior,
+           "the IMU prediction is a prior of the scan registration");
+    v.Double("prior_translation_sigma_m", &prior_translation_sigma_m, "m", 1e-4, 100,
+             "sigma of the IMU prediction's position in the registration");
+    v.Double("prior_rotation_sigma_deg", &prior_rotation_sigma_deg, "deg", 1e-4, 180,
+             "sigma of the IMU prediction's attitude in the registration");
     v.Bool("project_degenerate", &project_degenerate,
            "remove the registration's information along degenerate directions");
     v.Double("gate_translation_m", &gate_translation_m, "m", 0.01, 1000,

@@ -1,6 +1,7 @@
 // Scan-to-map registration on synthetic VLP-16 scans: recovery of a known pose from a perturbed
 // guess with either solver, degeneracy of a corridor against a box-rich scene, and the cost per
 // scan against a map of about 100k points.
+#include "estimator/registration/gauss_newton.h"
 #include "estimator/registration/scan_to_map.h"
 
 #include <gtest/gtest.h>
@@ -207,6 +208,39 @@ TEST(ScanToMap, FlagsTheCorridorAxisAsDegenerateAndTheBoxSceneNot) {
     const Eigen::Vector3d& t = r.degeneracy.translation_eigenvalues;
     EXPECT_GT(t[0] / t[2], 10 * registration.config().degeneracy.min_eigenvalue_ratio);
   }
+}
+
+// In a corridor the features leave the axis open: with a prior (the IMU prediction) the pose
+// stays at the prior along the axis and still follows the features across it.
+TEST_P(ScanToMapSolverTest, APriorHoldsTheDegenerateAxis) {
+  const Vlp16Config lidar;
+  const Eigen::Isometry3d truth = Pose({1.0, 0.5, 1.85}, 10, 1.0, -0.5);
+  const FeatureScene scene = CorridorScene();
+  const VoxelMap map = BuildMap(scene, lidar);
+  const ScanToMap registration(WithSolver(GetParam()));
+  // The starting guess is 0.3 m off along the corridor; the prior says 0.1 m, and 0.05 m
+  // across it. Without the prior the axis would stay at the guess.
+  Eigen::Isometry3d guess = truth;
+  guess.translation() += Eigen::Vector3d(0.3, 0.05, 0.0);
+  PosePrior prior;
+  prior.T_prior = truth;
+  prior.T_prior.translation() += Eigen::Vector3d(0.1, 0.05, 0.0);
+  prior.information.diagonal() << 400, 400, 400, 1e5, 1e5, 1e5;  // 5 cm, 0.18 deg
+  const FeatureCloud scan = scene.Scan(truth, 100, lidar, ScanFeatures());
+  const ScanToMapResult r = registration.Register(scan, guess, map, &prior);
+  const ScanToMapResult free = registration.Register(scan, guess, map);
+  ASSERT_TRUE(r.success);
+  ASSERT_TRUE(free.success);
+  const Eigen::Vector3d error = r.T_world_imu.translation() - truth.translation();
+  const double free_x = free.T_world_imu.translation().x() - truth.translation().x();
+  std::printf("corridor axis: %.3f m with the prior at 0.1 m, %.3f m without\n", error.x(),
+              free_x);
+  // Along the axis the features barely pull; the prior moves the pose most of the way to it.
+  EXPECT_LT(std::abs(error.x() - 0.1), 0.5 * std::abs(free_x - 0.1));
+  EXPECT_LT(std::abs(error.y()), 0.01);     // across: where the walls say
+  EXPECT_LT(std::abs(error.z()), 0.01);
+  // The information handed back is the features' alone: still degenerate along the axis.
+  EXPECT_TRUE(r.degeneracy.degenerate);
 }
 
 TEST(ScanToMap, RejectsBadConfigurations) {

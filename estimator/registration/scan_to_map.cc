@@ -1,5 +1,7 @@
 #include "estimator/registration/scan_to_map.h"
 
+#include "estimator/factors/pose_prior_factor.h"
+
 #include <ceres/solver.h>
 
 #include <chrono>
@@ -40,13 +42,14 @@ ScanToMap::ScanToMap(const ScanToMapConfig& config)
   CheckConfigRanges(config, "ScanToMapConfig");
 }
 
-ScanToMap::Round ScanToMap::Solve(const Correspondences& matches, Eigen::Isometry3d* T) const {
+ScanToMap::Round ScanToMap::Solve(const Correspondences& matches, const PosePrior* prior,
+                                  Eigen::Isometry3d* T) const {
   Round round;
   if (config_.solver == "gauss_newton") {
     const GaussNewtonSummary summary =
         SolveGaussNewton(matches, config_.loss, config_.max_solver_iterations,
                          kInnerTolerance * config_.converged_translation_m,
-                         kInnerTolerance * config_.converged_rotation_deg * kDeg, T);
+                         kInnerTolerance * config_.converged_rotation_deg * kDeg, T, prior);
     round.iterations = summary.iterations;
     round.usable = true;
     round.converged = summary.converged;
@@ -56,6 +59,11 @@ ScanToMap::Round ScanToMap::Solve(const Correspondences& matches, Eigen::Isometr
   PoseToArray(*T, pose);
   ceres::Problem problem;
   AddFeatureResiduals(matches, config_.loss, pose, &problem);
+  if (prior) {
+    problem.AddResidualBlock(
+        PosePriorFactor::Create(prior->T_prior, SqrtInformation(prior->information)), nullptr,
+        pose);
+  }
   ceres::Solver::Summary summary;
   ceres::Solve(options_, &problem, &summary);
   round.iterations = static_cast<int>(summary.iterations.size()) - 1;
@@ -67,7 +75,7 @@ ScanToMap::Round ScanToMap::Solve(const Correspondences& matches, Eigen::Isometr
 
 ScanToMapResult ScanToMap::Register(const FeatureCloud& features_body,
                                     const Eigen::Isometry3d& T_world_imu_guess,
-                                    const VoxelMap& map) const {
+                                    const VoxelMap& map, const PosePrior* prior) const {
   ScanToMapResult result;
   result.T_world_imu = T_world_imu_guess;
   if (config_.correspondence.neighbor_radius_m > map.config().max_query_radius_m) {
@@ -95,7 +103,7 @@ ScanToMapResult ScanToMap::Register(const FeatureCloud& features_body,
 
     const auto t1 = std::chrono::steady_clock::now();
     Eigen::Isometry3d T_new = T;
-    const Round solved = Solve(result.matches, &T_new);
+    const Round solved = Solve(result.matches, prior, &T_new);
     result.optimize_s += SecondsSince(t1);
     result.solver_iterations += solved.iterations;
     if (!solved.usable) return result;

@@ -27,6 +27,7 @@
 #include "estimator/registration/correspondences.h"
 #include "estimator/registration/degeneracy.h"
 #include "estimator/registration/feature_residuals.h"
+#include "estimator/registration/gauss_newton.h"
 
 namespace galio {
 
@@ -93,8 +94,12 @@ class ScanToMap {
   const ScanToMapConfig& config() const { return config_; }
   const CorrespondenceFinder& finder() const { return finder_; }
 
+  // With a prior (e.g. the IMU prediction and its confidence), directions the features
+  // constrain poorly stay near the prior instead of sliding to a wrong match. The result's
+  // information is the features' alone, so a caller can fuse the IMU itself.
   ScanToMapResult Register(const FeatureCloud& features_body,
-                           const Eigen::Isometry3d& T_world_imu_guess, const VoxelMap& map) const;
+                           const Eigen::Isometry3d& T_world_imu_guess, const VoxelMap& map,
+                           const PosePrior* prior = nullptr) const;
 
  private:
   struct Round {
@@ -103,7 +108,7 @@ class ScanToMap {
     bool converged = false;  // by its own tolerances, not its iteration limit
   };
   // One solve on fixed matches, updating *T.
-  Round Solve(const Correspondences& matches, Eigen::Isometry3d* T) const;
+  Round Solve(const Correspondences& matches, const PosePrior* prior, Eigen::Isometry3d* T) const;
 
   ScanToMapConfig config_;
   CorrespondenceFinder finder_;
