@@ -4,30 +4,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "estimator/common/config_check.h"
 #include "estimator/common/params.h"
 #include "sensor_models/random.h"
 
 namespace galio {
-namespace {
-
-void CheckRange(const char* name, double value, double lo, double hi) {
-  if (!(value >= lo && value <= hi)) {
-    throw ConfigError(std::string("imu.") + name + " = " + std::to_string(value) +
-                      " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-}
-
-}  // namespace
 
 ImuModel::ImuModel(const ImuConfig& config, uint64_t seed)
     : config_(config), rng_(StreamSeed(seed, "imu")) {
-  CheckRange("rate_hz", config_.rate_hz, 5, 2000);
-  CheckRange("gyro_noise_density", config_.gyro_noise_density, 0, 1);
-  CheckRange("accel_noise_density", config_.accel_noise_density, 0, 10);
-  CheckRange("gyro_random_walk", config_.gyro_random_walk, 0, 1);
-  CheckRange("accel_random_walk", config_.accel_random_walk, 0, 10);
-  CheckRange("gyro_turn_on_bias_sigma", config_.gyro_turn_on_bias_sigma, 0, 1);
-  CheckRange("accel_turn_on_bias_sigma", config_.accel_turn_on_bias_sigma, 0, 5);
+  CheckConfigRanges(config_, "imu");
 
   // Kalibr's discretisation of the continuous-time densities.
   const double dt = 1.0 / config_.rate_hz;

@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "estimator/common/config_check.h"
 #include "estimator/common/params.h"
 #include "sensor_models/random.h"
 #include "sensor_models/vlp16_model_noise.h"
@@ -23,23 +24,8 @@ constexpr double kDegToRad = kPi / 180.0;
 constexpr uint64_t kNoiseSalt = 0x8ebc6af09c88c6e3ULL;
 constexpr uint64_t kDropoutSalt = 0x589965cc75374cc3ULL;
 
-void CheckRange(const char* name, double value, double lo, double hi) {
-  if (!(value >= lo && value <= hi)) {
-    throw ConfigError(std::string("lidar.") + name + " = " + std::to_string(value) +
-                      " is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  }
-}
-
 void CheckConfig(const Vlp16Config& c) {
-  CheckRange("rpm", c.rpm, 300, 1200);
-  CheckRange("range_min_m", c.range_min_m, 0, 10);
-  CheckRange("range_max_m", c.range_max_m, 1, 200);
-  CheckRange("range_noise_m", c.range_noise_m, 0, 1);
-  CheckRange("dropout_probability", c.dropout_probability, 0, 1);
-  CheckRange("max_incidence_deg", c.max_incidence_deg, 0, 90);
-  CheckRange("reflectivity_scale", c.reflectivity_scale, 0, 10);
-  CheckRange("intensity_noise", c.intensity_noise, 0, 50);
-  CheckRange("start_azimuth_deg", c.start_azimuth_deg, 0, 360);
+  CheckConfigRanges(c, "lidar");
   if (c.range_min_m >= c.range_max_m) {
     throw ConfigError("lidar.range_min_m must be below lidar.range_max_m");
   }
