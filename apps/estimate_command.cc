@@ -56,7 +56,7 @@ void Run(const EstimateOptions& o) {
   std::fprintf(timing, "t,milliseconds\n");
   FILE* status = OpenOrThrow(run.Path("status.csv"));
   std::fprintf(status, "t,status,edges,surfaces,ground,correspondences,frontend_ms,"
-                       "registration_ms,window_ms\n");
+                       "registration_ms,window_ms,bgx,bgy,bgz,bax,bay,baz\n");
   ProgressBar bar("estimate");
   const std::vector<ImuSample>& imu = dataset.imu();
   size_t next_imu = 0;
@@ -75,9 +75,12 @@ void Run(const EstimateOptions& o) {
     if (!e) continue;
     trajectory.push_back({e->t, e->state.T_world_imu});
     std::fprintf(timing, "%.6f,%.3f\n", e->t, e->total_ms);
-    std::fprintf(status, "%.6f,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f\n", e->t,
-                 EstimatorStatusName(e->status), e->edges, e->surfaces, e->ground,
-                 e->correspondences, e->frontend_ms, e->registration_ms, e->window_ms);
+    const Eigen::Vector3d& bg = e->state.gyro_bias;
+    const Eigen::Vector3d& ba = e->state.accel_bias;
+    std::fprintf(status, "%.6f,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f\n",
+                 e->t, EstimatorStatusName(e->status), e->edges, e->surfaces, e->ground,
+                 e->correspondences, e->frontend_ms, e->registration_ms, e->window_ms, bg.x(),
+                 bg.y(), bg.z(), ba.x(), ba.y(), ba.z());
   }
   bar.Finish();
   for (FILE** f : {&timing, &status}) {

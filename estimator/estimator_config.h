@@ -19,11 +19,14 @@ struct EstimatorConfig {
   int max_ground_features = 800;  // ground points registered per scan (evenly subsampled) [-]
   bool register_less_flat = false;  // register the denser "less flat" surface set [-]
   bool registration_prior = true;   // the IMU prediction regularises the registration
-  double prior_translation_sigma_m = 0.05;  // its confidence per axis [m]
-  double prior_rotation_sigma_deg = 0.2;    // and per axis [deg]
-  bool project_degenerate = true;  // drop the registration's information along degenerate axes
-  double gate_translation_m = 0.5;  // registrations farther than this from the IMU prediction
-  double gate_rotation_deg = 2.0;   // (or turned more) are rejected as wrong matches
+  // The prior is weak on purpose: it only holds the directions the features leave open. A
+  // strong one pulls the registered pose toward the IMU prediction, and the window, which
+  // already has the IMU, would count the prediction twice (the harbor drifted metres so).
+  double prior_translation_sigma_m = 0.5;  // its confidence per axis [m]
+  double prior_rotation_sigma_deg = 1.0;    // and per axis [deg]
+  bool project_degenerate = false;  // drop the registration's information along degenerate axes
+  double gate_translation_m = 0.25;  // registrations farther than this from the IMU prediction
+  double gate_rotation_deg = 0.5;   // (or turned more) are rejected as wrong matches
   ImuNoiseConfig imu;
   InitializationConfig init;
   FeatureExtractionConfig features;

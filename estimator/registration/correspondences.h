@@ -32,6 +32,7 @@ struct CorrespondenceConfig {
   double line_eigen_ratio = 3.0;       // edge: largest / second eigenvalue to accept a line
   double plane_fit_max_m = 0.2;        // plane: max neighbour distance from the fit [m]
   double plane_min_spread_ratio = 10;  // plane: middle / smallest eigenvalue to accept a plane
+  double plane_min_aspect = 0.05;      // surface: middle / largest eigenvalue (not one ring) [-]
   double max_point_distance_m = 1.0;   // reject a point farther than this from its match [m]
   double sigma_edge_m = 0.05;          // point-to-line distance noise, 1 sigma [m]
   double sigma_surface_m = 0.05;       // point-to-plane distance noise, 1 sigma [m]
@@ -48,6 +49,8 @@ struct CorrespondenceConfig {
              "plane: max neighbour distance from the fitted plane");
     v.Double("plane_min_spread_ratio", &plane_min_spread_ratio, "", 1, 1e6,
              "plane: middle/smallest eigenvalue of the neighbours to accept a plane");
+    v.Double("plane_min_aspect", &plane_min_aspect, "", 0, 1,
+             "surface: middle/largest eigenvalue of the neighbours; rejects one ring's line");
     v.Double("max_point_distance_m", &max_point_distance_m, "m", 0.001, 20,
              "reject matches farther than this");
     v.Double("sigma_edge_m", &sigma_edge_m, "m", 1e-4, 10, "point-to-line noise sigma");

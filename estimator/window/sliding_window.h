@@ -23,7 +23,7 @@ namespace galio {
 struct WindowConfig {
   int size = 10;                        // states in the window
   int max_iterations = 6;               // solver iterations per scan
-  double lidar_information_scale = 0.05;  // registration points are not independent [-]
+  double lidar_information_scale = 1.0;  // < 1 discounts correlated registration points [-]
   double lidar_min_translation_sigma_m = 0.01;  // no LiDAR pose is trusted more than this [m]
   double lidar_min_rotation_sigma_deg = 0.05;   // nor more than this [deg]
   double prior_velocity_sigma_mps = 0.05;   // anchor state's velocity prior [m/s]
