@@ -32,11 +32,16 @@ find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+# Cairo draws the report's figures: text, anti-aliased lines and fills in one well-kept
+# library, instead of hand-written glyphs. Used by report/ only (no CMake package; pkg-config).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 # Headers are included from the repository root: #include "estimator/spline/se3_spline.h".
 add_subdirectory(estimator)
 add_subdirectory(sensor_models)
 add_subdirectory(sim)
+add_subdirectory(report)
 add_subdirectory(drivers)
 add_subdirectory(apps)
 

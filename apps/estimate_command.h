@@ -1,9 +1,37 @@
 // `galio estimate`: runs the estimator on a dataset and writes the run's outputs.
+// RunEstimate() is the same job as a function, for `galio run`.
 #pragma once
+
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 namespace galio {
+
+struct EstimateOptions {
+  std::string dataset;
+  std::string out_dir;
+  std::string config_file;
+  std::vector<std::string> sets;  // key=value overrides
+  bool no_gps = false;
+  bool no_imu = false;
+  bool overwrite = false;
+  bool print_config = false;
+  bool quiet = false;     // no progress bar, no summary line
+  double duration_s = 0;  // [s] 0: the whole dataset
+};
+
+struct EstimateSummary {
+  int revolutions = 0;
+  double wall_s = 0;                 // [s] the whole run, reading included
+  double median_ms = 0, p99_ms = 0;  // per revolution
+  int gps_fixes = 0, gps_used = 0, gps_rejected = 0;
+  bool gps_aligned = false;
+};
+
+// Throws ConfigError for bad options or config, std::runtime_error for bad input data.
+EstimateSummary RunEstimate(const EstimateOptions& options);
 
 void AddEstimateCommand(CLI::App* app);
 

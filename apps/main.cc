@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "apps/decode_command.h"
 #include "apps/estimate_command.h"
 #include "apps/evaluate_command.h"
 #include "apps/simulate_command.h"
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   galio::AddSimulateCommand(&app);
   galio::AddEstimateCommand(&app);
   galio::AddEvaluateCommand(&app);
+  galio::AddDecodeCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

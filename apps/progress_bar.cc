@@ -6,13 +6,14 @@
 
 namespace galio {
 
-ProgressBar::ProgressBar(std::string title)
-    : title_(std::move(title)), tty_(::isatty(STDERR_FILENO) == 1),
+ProgressBar::ProgressBar(std::string title, bool enabled)
+    : title_(std::move(title)), enabled_(enabled), tty_(::isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()) {}
 
 ProgressBar::~ProgressBar() { Finish(); }
 
 void ProgressBar::Update(const std::string& stage, double fraction) {
+  if (!enabled_) return;
   const int permille = static_cast<int>(fraction * 1000.0);
   const bool new_stage = stage != last_stage_;
   if (!new_stage && permille == last_permille_) return;

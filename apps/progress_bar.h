@@ -9,7 +9,8 @@ namespace galio {
 
 class ProgressBar {
  public:
-  explicit ProgressBar(std::string title);
+  // enabled = false draws nothing (a caller running several jobs shows its own progress).
+  explicit ProgressBar(std::string title, bool enabled = true);
   ~ProgressBar();
   void Update(const std::string& stage, double fraction);
   void Finish();
@@ -18,6 +19,7 @@ class ProgressBar {
   std::string title_;
   std::string last_stage_;
   int last_permille_ = -1;
+  bool enabled_;
   bool tty_;
   bool finished_ = false;
   std::chrono::steady_clock::time_point start_;

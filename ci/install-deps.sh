@@ -17,6 +17,7 @@ packages=(
   libgtest-dev           # unit tests
   libpcap-dev            # reading and writing VLP-16 pcap captures
   libpng-dev             # writing the PNG figures
+  libcairo2-dev fonts-dejavu-core  # text, axes and anti-aliased lines of the report figures
   time                   # peak memory in the benchmarks (/usr/bin/time -v)
 )
 

@@ -75,6 +75,7 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   // 2. Predict, de-skew along the predicted motion.
   NavState predicted;
   const ScanMotion motion = PredictMotion(scan, &predicted);
+  last_motion_ = motion;
   FeatureCloud registration_set, map_set;
   DeskewFeatures(features, motion, scan.t_end, &registration_set, &map_set);
 
@@ -185,8 +186,8 @@ bool Estimator::Initialize(const LidarScan& scan, ScanEstimate* out) {
   ScanFeatures features;
   extractor_.Extract(scan, &features);
   FeatureCloud registration_set, map_set;
-  DeskewFeatures(features, ScanMotion::Static(state_.T_world_imu, scan.t_start, scan.t_end),
-                 scan.t_end, &registration_set, &map_set);
+  last_motion_ = ScanMotion::Static(state_.T_world_imu, scan.t_start, scan.t_end);
+  DeskewFeatures(features, *last_motion_, scan.t_end, &registration_set, &map_set);
   UpdateMap(map_set, state_.T_world_imu);
   if (bootstrap_scans_ > 0) bootstrap_.push_back({state_, map_set});
   initialized_ = true;
@@ -322,6 +323,12 @@ void Estimator::DeskewFeatures(const ScanFeatures& features, const ScanMotion& m
       for_registration->ground.push_back(for_map->ground[k * n_ground / max_ground]);
     }
   }
+}
+
+bool Estimator::DeskewLastScan(LidarScan* scan) const {
+  if (!last_motion_) return false;
+  deskewer_.Apply(*last_motion_, scan->t_end, scan);
+  return true;
 }
 
 void Estimator::UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu) {

@@ -49,6 +49,10 @@ class Estimator {
   bool initialized() const { return initialized_; }
   const NavState& state() const { return state_; }
   const VoxelMap& map() const { return map_; }
+  // De-skews the revolution last given to AddScan (all its points, not only the features)
+  // along the motion used for it: x, y, z become the IMU frame at scan.t_end, for the map
+  // builder. False before the first scan.
+  bool DeskewLastScan(LidarScan* scan) const;
 
  private:
   bool Initialize(const LidarScan& scan, ScanEstimate* out);
@@ -79,6 +83,7 @@ class Estimator {
   std::vector<ImuSample> imu_;  // recent samples, sorted by time
   bool initialized_ = false;
   NavState state_;
+  std::optional<ScanMotion> last_motion_;  // the de-skew motion of the last revolution
   std::optional<NavState> previous_state_;  // the state one scan earlier (velocity, CV model)
   int bootstrap_scans_ = 0;  // moving start: LiDAR-only revolutions left before the IMU joins
 };

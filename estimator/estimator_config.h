@@ -6,8 +6,10 @@
 
 #include "estimator/deskew/deskewer.h"
 #include "estimator/frontend/feature_extraction.h"
+#include "estimator/gnss/gps_pose_graph.h"
 #include "estimator/imu/imu_noise.h"
 #include "estimator/initialization/gravity_alignment.h"
+#include "estimator/mapping/map_builder.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/registration/scan_to_map.h"
 #include "estimator/window/sliding_window.h"
@@ -34,6 +36,8 @@ struct EstimatorConfig {
   ScanToMapConfig registration;
   VoxelMapConfig map;
   WindowConfig window;
+  GpsFusionConfig gps;            // GPS pose graph (galio estimate without --no-gps)
+  MapBuilderConfig map_output;    // the saved map (map.pcd)
 
   template <class V>
   void VisitParams(V& v) {
@@ -61,6 +65,8 @@ struct EstimatorConfig {
     v.Group("registration", &registration);
     v.Group("map", &map);
     v.Group("window", &window);
+    v.Group("gps", &gps);
+    v.Group("map_output", &map_output);
   }
 };
 

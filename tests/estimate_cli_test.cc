@@ -53,10 +53,18 @@ TEST_F(EstimateCli, UnknownParameterIsAnError) {
   EXPECT_NE(r.output.find("window.sise"), std::string::npos) << r.output;
 }
 
-TEST_F(EstimateCli, GpsFusionIsNotClaimed) {
+TEST_F(EstimateCli, GpsFusionWithoutGpsFileNamesItAndSuggestsNoGps) {
+  std::ofstream(dir_ / "data" / "meta.yaml")
+      << "scene: x\nstart_time_utc: 2026-03-01T10:00:00Z\nextrinsics:\n  T_imu_lidar:\n"
+         "    translation: [0, 0, 0]\n    quaternion_xyzw: [0, 0, 0, 1]\n";
+  std::ofstream(dir_ / "data" / "imu.csv") << "t,wx,wy,wz,ax,ay,az\n0.0,0,0,0,0,0,9.8\n";
+  fs::create_directories(dir_ / "data" / "lidar");
+  std::ofstream(dir_ / "data" / "lidar" / "index.csv") << "file,t_start,t_end\n";
   const Result r = Galio("estimate " + (dir_ / "data").string() + " --out " + (dir_ / "run").string());
-  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_NE(r.output.find("gnss.nmea"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("--no-gps"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
 }
 
 TEST_F(EstimateCli, PrintConfigListsTheModules) {

@@ -110,6 +110,13 @@ LidarScan ReadPcd(const std::string& path) {
   }
   if (!has_points) Fail(path, "no POINTS line");
   if (counts.empty()) counts.assign(names.size(), 1);
+  if (counts.size() != names.size()) Fail(path, "FIELDS and COUNT disagree");
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) {
+      Fail(path, "field '" + names[i] + "' has size " + std::to_string(sizes[i]));
+    }
+    if (counts[i] < 1) Fail(path, "field '" + names[i] + "' has count " + std::to_string(counts[i]));
+  }
   std::map<std::string, Field> fields;
   size_t stride = 0;
   for (size_t i = 0; i < names.size(); ++i) {
@@ -118,6 +125,15 @@ LidarScan ReadPcd(const std::string& path) {
   }
   for (const char* required : {"x", "y", "z"}) {
     if (!fields.count(required)) Fail(path, std::string("no field '") + required + "'");
+  }
+  // Checked against the file's size before allocating, so a corrupt POINTS line is an error
+  // naming the file, not an allocation failure.
+  const std::streampos data_start = in.tellg();
+  in.seekg(0, std::ios::end);
+  const std::streamoff available = in.tellg() - data_start;
+  in.seekg(data_start);
+  if (data_start < 0 || points > static_cast<size_t>(available) / stride) {
+    Fail(path, "truncated: header promises " + std::to_string(points) + " points");
   }
   std::vector<char> buffer(points * stride);
   in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -41,6 +42,13 @@ struct GnssFix {
   int quality = 0;          // GGA fix quality: 0 invalid, 1 GPS, 2 DGPS, ...
   int satellites = 0;       // satellites used in the fix
   double hdop = 99.0;       // horizontal dilution of precision
+  // Also filled by the receiver drivers (drivers/gnss); the simulator's model leaves them at
+  // their defaults.
+  double utc = 0;           // [s] unix time (UTC) of the fix; 0 when unknown
+  int mode = 0;             // 0 no fix (or not reported), 2 2D, 3 3D: NMEA GSA / UBX fixType
+  double vdop = 99.0;       // vertical dilution of precision
+  double speed_mps = std::numeric_limits<double>::quiet_NaN();   // [m/s] over ground; NaN: none
+  double course_deg = std::numeric_limits<double>::quiet_NaN();  // [deg] true, clockwise from N
 };
 
 }  // namespace galio

@@ -1,0 +1,45 @@
+// GPS fixes as position measurements of the antenna in the local ENU frame, weighted from
+// what the receiver reports: sigma = DOP x user-equivalent range error (UERE).
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "estimator/common/sensor_data.h"
+#include "estimator/geodesy/local_enu.h"
+
+namespace galio {
+
+struct GpsNoiseConfig {
+  // A low-cost single-frequency receiver without corrections: ionosphere, multipath and
+  // orbit errors together, 1 sigma per pseudorange. The simulator's NEO-M8N model gives a
+  // 2.5 m CEP at HDOP 0.7, i.e. about 4 m per range.
+  double uere_m = 4.0;              // [m]
+  double vdop_over_hdop = 1.7;      // VDOP when the receiver reports none [-]
+  double min_sigma_m = 0.5;         // no fix is trusted more than this per axis [m]
+  int min_satellites = 5;           // fewer: the fix is not used [-]
+  double max_hdop = 5.0;            // larger: the fix is not used [-]
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.Double("uere_m", &uere_m, "m", 0.01, 100, "user-equivalent range error, 1 sigma");
+    v.Double("vdop_over_hdop", &vdop_over_hdop, "", 0.1, 10,
+             "VDOP assumed as a multiple of HDOP when the receiver reports none");
+    v.Double("min_sigma_m", &min_sigma_m, "m", 0.001, 100, "floor of a fix's sigma per axis");
+    v.Int("min_satellites", &min_satellites, "", 3, 64, "fixes with fewer satellites are dropped");
+    v.Double("max_hdop", &max_hdop, "", 0.1, 100, "fixes with a larger HDOP are dropped");
+  }
+};
+
+struct GpsMeasurement {
+  double t = 0;                                          // [s] dataset clock
+  Eigen::Vector3d p_enu = Eigen::Vector3d::Zero();       // antenna [m]
+  Eigen::Vector3d sigma_m = Eigen::Vector3d::Ones();     // east, north, up [m]
+};
+
+// nullopt for fixes without a position or below the quality thresholds.
+std::optional<GpsMeasurement> ToMeasurement(const GnssFix& fix, const LocalEnu& enu,
+                                            const GpsNoiseConfig& config);
+
+}  // namespace galio

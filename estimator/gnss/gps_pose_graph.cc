@@ -1,0 +1,236 @@
+#include "estimator/gnss/gps_pose_graph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <ceres/ceres.h>
+
+#include "estimator/common/config_check.h"
+#include "estimator/evaluation/trajectory_metrics.h"
+#include "estimator/factors/gps_position_factor.h"
+#include "estimator/factors/pose_manifold.h"
+#include "estimator/factors/pose_prior_factor.h"
+#include "estimator/factors/relative_pose_factor.h"
+
+namespace galio {
+
+struct GpsPoseGraph::Node {
+  double t = 0;
+  Eigen::Isometry3d T_odom_imu;
+  double x[kPoseSize];  // the estimate: T_enu_imu once aligned
+};
+
+const char* FixVerdictName(FixVerdict v) {
+  switch (v) {
+    case FixVerdict::kUnused: return "unused";
+    case FixVerdict::kPending: return "pending";
+    case FixVerdict::kAccepted: return "accepted";
+    case FixVerdict::kRejected: return "rejected";
+  }
+  return "unknown";
+}
+
+GpsPoseGraph::GpsPoseGraph(const GpsFusionConfig& config, const Eigen::Vector3d& lever_arm_imu)
+    : config_(config), lever_arm_(lever_arm_imu) {
+  CheckConfigRanges(config, "GpsFusionConfig");
+}
+
+GpsPoseGraph::~GpsPoseGraph() = default;
+
+Eigen::Isometry3d GpsPoseGraph::NodePose(size_t i) const { return PoseFromArray(nodes_[i]->x); }
+
+Eigen::Isometry3d GpsPoseGraph::AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu) {
+  if (!nodes_.empty() && t <= nodes_.back()->t) {
+    throw std::invalid_argument("GpsPoseGraph: odometry times must increase");
+  }
+  auto node = std::make_unique<Node>();
+  node->t = t;
+  node->T_odom_imu = T_odom_imu;
+  if (nodes_.empty()) {
+    PoseToArray(T_odom_imu, node->x);
+  } else {
+    const Node& prev = *nodes_.back();
+    const Eigen::Isometry3d step = prev.T_odom_imu.inverse() * T_odom_imu;
+    travelled_m_ += step.translation().norm();
+    PoseToArray(PoseFromArray(prev.x) * step, node->x);
+  }
+  nodes_.push_back(std::move(node));
+  return NodePose(nodes_.size() - 1);
+}
+
+GpsPoseGraph::Attachment GpsPoseGraph::Attach(double t) const {
+  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), t,
+                                   [](const std::unique_ptr<Node>& n, double v) { return n->t < v; });
+  Attachment a;
+  a.node = static_cast<size_t>(it - nodes_.begin());
+  const Node& n = *nodes_[a.node];
+  Eigen::Isometry3d T_odom_fix = n.T_odom_imu;
+  if (a.node > 0 && n.t > t) {
+    const Node& p = *nodes_[a.node - 1];
+    T_odom_fix = InterpolatePose({p.t, p.T_odom_imu}, {n.t, n.T_odom_imu}, t);
+  }
+  // The antenna at the fix's time, seen from the node's IMU frame.
+  a.lever_arm = n.T_odom_imu.inverse() * T_odom_fix * lever_arm_;
+  return a;
+}
+
+FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
+  if (nodes_.empty() || fix.t > nodes_.back()->t + 1e-9) {
+    throw std::invalid_argument("GpsPoseGraph: a fix after the last odometry pose");
+  }
+  if (fix.t < nodes_.front()->t) {
+    fixes_.push_back({fix, FixVerdict::kUnused, 0});
+    attachments_.push_back({});
+    return FixVerdict::kUnused;
+  }
+  const Attachment a = Attach(fix.t);
+  fixes_.push_back({fix, FixVerdict::kPending, 0});
+  attachments_.push_back(a);
+  FixRecord& rec = fixes_.back();
+  if (!alignment_) {
+    TryAlign();
+    return rec.verdict;
+  }
+  // Gate against the prediction.
+  const Eigen::Vector3d predicted = NodePose(a.node) * a.lever_arm;
+  const double sigma_pred = config_.prediction_sigma_m +
+                            config_.prediction_sigma_per_m * (travelled_m_ - travelled_at_last_fix_m_);
+  const Eigen::Vector3d var = fix.sigma_m.cwiseAbs2().array() + sigma_pred * sigma_pred;
+  const Eigen::Vector3d nu = fix.p_enu - predicted;
+  rec.chi2 = (nu.cwiseAbs2().array() / var.array()).head(config_.use_height ? 3 : 2).sum();
+  if (rec.chi2 > config_.gate_chi2 && ++rejections_in_a_row_ < config_.recovery_rejections) {
+    rec.verdict = FixVerdict::kRejected;
+    ++rejected_;
+    return rec.verdict;
+  }
+  rejections_in_a_row_ = 0;
+  rec.verdict = FixVerdict::kAccepted;
+  ++accepted_;
+  travelled_at_last_fix_m_ = travelled_m_;
+  const double t_from = nodes_.back()->t - config_.horizon_s;
+  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), t_from,
+                                   [](const std::unique_ptr<Node>& n, double v) { return n->t < v; });
+  Optimize(static_cast<size_t>(it - nodes_.begin()), config_.max_iterations);
+  return rec.verdict;
+}
+
+void GpsPoseGraph::TryAlign() {
+  if (travelled_m_ < config_.min_alignment_distance_m) return;
+  std::vector<AlignmentPair> pairs;
+  std::vector<size_t> which;
+  for (size_t k = 0; k < fixes_.size(); ++k) {
+    if (fixes_[k].verdict != FixVerdict::kPending) continue;
+    const Attachment& a = attachments_[k];
+    pairs.push_back({nodes_[a.node]->T_odom_imu * a.lever_arm, fixes_[k].measurement.p_enu,
+                     fixes_[k].measurement.sigma_m.x()});
+    which.push_back(k);
+  }
+  if (static_cast<int>(pairs.size()) < config_.min_alignment_fixes) return;
+  std::optional<YawAlignment> al = AlignYawAndOffset(pairs);
+  if (!al || al->yaw_sigma_rad > config_.max_alignment_yaw_sigma_deg * M_PI / 180.0) return;
+  // One pass of outlier rejection: fixes far from the aligned trajectory (multipath during the
+  // first metres) do not enter the alignment.
+  std::vector<AlignmentPair> inliers;
+  std::vector<size_t> inlier_index;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const Eigen::Vector3d nu = al->T_enu_odom * pairs[i].p_odom - pairs[i].p_enu;
+    const Eigen::Vector3d s = fixes_[which[i]].measurement.sigma_m;
+    const double chi2 = (nu.cwiseAbs2().array() / s.cwiseAbs2().array()).head<2>().sum();
+    if (chi2 <= config_.gate_chi2) {
+      inliers.push_back(pairs[i]);
+      inlier_index.push_back(which[i]);
+    } else {
+      fixes_[which[i]].verdict = FixVerdict::kRejected;
+      fixes_[which[i]].chi2 = chi2;
+      ++rejected_;
+    }
+  }
+  if (static_cast<int>(inliers.size()) < config_.min_alignment_fixes) return;
+  al = AlignYawAndOffset(inliers);
+  if (!al || al->yaw_sigma_rad > config_.max_alignment_yaw_sigma_deg * M_PI / 180.0) return;
+  // The vertical offset: the weighted mean height difference, or the start height.
+  double dz = 0, wz = 0;
+  for (size_t i = 0; i < inliers.size(); ++i) {
+    const double w = 1.0 / std::pow(fixes_[inlier_index[i]].measurement.sigma_m.z(), 2);
+    dz += w * (inliers[i].p_enu.z() - (al->T_enu_odom.linear() * inliers[i].p_odom).z());
+    wz += w;
+  }
+  al->T_enu_odom.translation().z() = config_.use_height ? dz / wz : start_height_m_;
+  alignment_ = al;
+  for (auto& n : nodes_) PoseToArray(al->T_enu_odom * n->T_odom_imu, n->x);
+  for (size_t k : inlier_index) {
+    fixes_[k].verdict = FixVerdict::kAccepted;
+    ++accepted_;
+  }
+  travelled_at_last_fix_m_ = travelled_m_;
+  Optimize(0, config_.final_iterations);
+}
+
+void GpsPoseGraph::Optimize(size_t first_free, int iterations) {
+  if (nodes_.empty() || first_free >= nodes_.size()) return;
+  ceres::Problem::Options problem_options;
+  problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(problem_options);
+  PoseManifold manifold;
+  const size_t first = first_free > 0 ? first_free - 1 : 0;
+  for (size_t i = first; i < nodes_.size(); ++i) problem.AddParameterBlock(nodes_[i]->x, kPoseSize, &manifold);
+  if (first_free > 0) problem.SetParameterBlockConstant(nodes_[first]->x);
+  const double r_sigma = config_.odometry_rotation_sigma_deg * M_PI / 180.0;
+  for (size_t i = first + 1; i < nodes_.size(); ++i) {
+    const Eigen::Isometry3d step = nodes_[i - 1]->T_odom_imu.inverse() * nodes_[i]->T_odom_imu;
+    const double t_sigma = config_.odometry_translation_sigma_m +
+                           config_.odometry_translation_sigma_per_m * step.translation().norm();
+    Eigen::Matrix<double, 6, 1> s;
+    s << Eigen::Vector3d::Constant(1.0 / t_sigma), Eigen::Vector3d::Constant(1.0 / r_sigma);
+    problem.AddResidualBlock(RelativePoseFactor::Create(step, s.asDiagonal()), nullptr,
+                             nodes_[i - 1]->x, nodes_[i]->x);
+  }
+  if (!config_.use_height && alignment_) {
+    Eigen::Matrix<double, 6, 1> s = Eigen::Matrix<double, 6, 1>::Zero();
+    s[2] = 1.0 / config_.height_sigma_m;
+    s[3] = s[4] = 1.0 / (config_.tilt_sigma_deg * M_PI / 180.0);
+    for (size_t i = first_free; i < nodes_.size(); ++i) {
+      problem.AddResidualBlock(
+          PosePriorFactor::Create(alignment_->T_enu_odom * nodes_[i]->T_odom_imu, s.asDiagonal()),
+          nullptr, nodes_[i]->x);
+    }
+  }
+  int n_fixes = 0;
+  for (size_t k = 0; k < fixes_.size(); ++k) {
+    if (fixes_[k].verdict != FixVerdict::kAccepted) continue;
+    const Attachment& a = attachments_[k];
+    if (a.node < first_free) continue;
+    Eigen::Matrix3d S = fixes_[k].measurement.sigma_m.cwiseInverse().asDiagonal();
+    if (!config_.use_height) S(2, 2) = 0.0;
+    problem.AddResidualBlock(GpsPositionFactor::Create(fixes_[k].measurement.p_enu, a.lever_arm, S),
+                             new ceres::CauchyLoss(config_.loss_scale), nodes_[a.node]->x);
+    ++n_fixes;
+  }
+  if (n_fixes == 0) return;
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::SPARSE_NORMAL_CHOLESKY;
+  options.max_num_iterations = iterations;
+  options.num_threads = 1;
+  options.logging_type = ceres::SILENT;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+}
+
+void GpsPoseGraph::Finish() {
+  if (alignment_) Optimize(0, config_.final_iterations);
+}
+
+Trajectory GpsPoseGraph::Poses() const {
+  Trajectory out;
+  out.reserve(nodes_.size());
+  for (size_t i = 0; i < nodes_.size(); ++i) out.push_back({nodes_[i]->t, NodePose(i)});
+  return out;
+}
+
+Eigen::Isometry3d GpsPoseGraph::LatestPose() const {
+  if (nodes_.empty()) throw std::logic_error("GpsPoseGraph: no pose yet");
+  return NodePose(nodes_.size() - 1);
+}
+
+}  // namespace galio

@@ -1,0 +1,153 @@
+// GPS fusion: the LiDAR-inertial odometry's poses as a pose graph in ENU, with the GPS fixes as
+// unary constraints on the IMU poses (lever arm included), robust and gated.
+//
+//  - Before alignment the graph only collects: poses stay in the odometry frame and the
+//    estimator reports that it is not aligned yet.
+//  - Alignment without heading: once the drive is long enough that the fixes pin the yaw
+//    (yaw_alignment.h; its sigma below max_alignment_yaw_sigma_deg), every pose is mapped into
+//    ENU and the whole graph is optimised, which also refines the yaw, the offset and the tilt.
+//  - Then each revolution extends the graph by its odometry increment, and each fix is
+//    chi-square gated against the predicted antenna position (fix covariance plus the drift
+//    the odometry may have gathered since the last accepted fix): multipath and NLOS jumps are
+//    rejected and counted, not averaged in. Accepted fixes re-optimise the last horizon_s of
+//    poses, older ones held.
+//  - A long run of rejections means the prediction is what is wrong (after a long outage):
+//    the graph then accepts the fixes again (recovery).
+//  - Finish() optimises the whole drive once more: the poses the map is built from.
+// A fix at time t is attached to the first pose at or after t, with the odometry's motion
+// between the two folded into the lever arm.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "estimator/common/stamped_pose.h"
+#include "estimator/gnss/gps_measurement.h"
+#include "estimator/gnss/yaw_alignment.h"
+
+namespace galio {
+
+struct GpsFusionConfig {
+  GpsNoiseConfig noise;
+  double min_alignment_distance_m = 30.0;   // travel before the yaw is estimated [m]
+  int min_alignment_fixes = 10;             // fixes before the yaw is estimated [-]
+  double max_alignment_yaw_sigma_deg = 1.0;  // align once the yaw is known this well [deg]
+  double odometry_translation_sigma_m = 0.005;     // per revolution [m]
+  double odometry_translation_sigma_per_m = 0.0005;  // plus this per metre of the step [m/m]
+  double odometry_rotation_sigma_deg = 0.005;       // per revolution [deg]
+  // Heights of a low-cost receiver near buildings are poor (reflections from the low
+  // satellites push the fix up by metres to tens of metres), so by default the fixes
+  // constrain the horizontal position only and the height comes from the odometry, placed by
+  // SetStartHeight().
+  // Then each pose also keeps the odometry's height and tilt (gravity is known to the
+  // LiDAR-inertial odometry, not to horizontal fixes), within these sigmas.
+  bool use_height = false;
+  double height_sigma_m = 0.1;     // [m]
+  double tilt_sigma_deg = 0.05;    // [deg]
+  double gate_chi2 = 13.82;  // 2 dof (3 with use_height: 16.27) at 99.9 %: reject above [-]
+  double prediction_sigma_m = 0.3;       // floor of the predicted antenna's sigma [m]
+  double prediction_sigma_per_m = 0.01;  // its growth with travel since the last fix [m/m]
+  int recovery_rejections = 20;  // this many rejections in a row: accept again [-]
+  double loss_scale = 3.0;       // Cauchy loss of a fix, in sigmas [-]
+  double horizon_s = 30.0;       // poses re-optimised by each accepted fix [s]
+  int max_iterations = 5;        // per accepted fix [-]
+  int final_iterations = 30;     // Finish() [-]
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.Group("noise", &noise);
+    v.Double("min_alignment_distance_m", &min_alignment_distance_m, "m", 0, 1e5,
+             "travel before the odometry frame is aligned to ENU");
+    v.Int("min_alignment_fixes", &min_alignment_fixes, "", 2, 100000,
+          "fixes before the odometry frame is aligned to ENU");
+    v.Double("max_alignment_yaw_sigma_deg", &max_alignment_yaw_sigma_deg, "deg", 0.001, 180,
+             "align once the yaw is known this well");
+    v.Double("odometry_translation_sigma_m", &odometry_translation_sigma_m, "m", 1e-6, 10,
+             "odometry translation sigma per revolution");
+    v.Double("odometry_translation_sigma_per_m", &odometry_translation_sigma_per_m, "m/m", 0, 1,
+             "odometry translation sigma per metre travelled");
+    v.Double("odometry_rotation_sigma_deg", &odometry_rotation_sigma_deg, "deg", 1e-6, 10,
+             "odometry rotation sigma per revolution");
+    v.Bool("use_height", &use_height, "the fixes' heights constrain the poses too");
+    v.Double("height_sigma_m", &height_sigma_m, "m", 1e-4, 100,
+             "without use_height: each pose keeps the odometry's height within this");
+    v.Double("tilt_sigma_deg", &tilt_sigma_deg, "deg", 1e-5, 10,
+             "without use_height: each pose keeps the odometry's tilt within this");
+    v.Double("gate_chi2", &gate_chi2, "", 0.1, 1e6,
+             "chi-square (2 dof, or 3 with use_height) above which a fix is rejected");
+    v.Double("prediction_sigma_m", &prediction_sigma_m, "m", 0, 100,
+             "floor of the predicted antenna position sigma in the gate");
+    v.Double("prediction_sigma_per_m", &prediction_sigma_per_m, "m/m", 0, 1,
+             "growth of the prediction sigma with travel since the last accepted fix");
+    v.Int("recovery_rejections", &recovery_rejections, "", 1, 1000000,
+          "rejections in a row after which fixes are accepted again");
+    v.Double("loss_scale", &loss_scale, "", 0.1, 100, "Cauchy loss scale of a fix, in sigmas");
+    v.Double("horizon_s", &horizon_s, "s", 0.1, 1e6, "poses re-optimised by each accepted fix");
+    v.Int("max_iterations", &max_iterations, "", 1, 1000, "solver iterations per accepted fix");
+    v.Int("final_iterations", &final_iterations, "", 1, 10000,
+          "solver iterations of the final whole-drive optimisation");
+  }
+};
+
+enum class FixVerdict { kUnused, kPending, kAccepted, kRejected };
+const char* FixVerdictName(FixVerdict v);
+
+struct FixRecord {
+  GpsMeasurement measurement;
+  FixVerdict verdict = FixVerdict::kPending;
+  double chi2 = 0;  // gate statistic when gated
+};
+
+class GpsPoseGraph {
+ public:
+  GpsPoseGraph(const GpsFusionConfig& config, const Eigen::Vector3d& lever_arm_imu);
+  ~GpsPoseGraph();
+
+  // The odometry's pose of a new revolution (times increasing). Returns the pose in ENU once
+  // aligned, otherwise in the odometry frame.
+  Eigen::Isometry3d AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu);
+  // A fix with t at or before the last AddOdometry() time (later ones: std::invalid_argument).
+  FixVerdict AddFix(const GpsMeasurement& fix);
+  // Without use_height: the ENU height of the odometry frame's origin (the first IMU pose),
+  // e.g. the origin's height plus the IMU's height above the road at the start [m].
+  void SetStartHeight(double z_enu) { start_height_m_ = z_enu; }
+  // Re-optimises the whole drive (call once at the end).
+  void Finish();
+
+  bool aligned() const { return alignment_.has_value(); }
+  const std::optional<YawAlignment>& alignment() const { return alignment_; }
+  // Every pose as the graph holds it now (ENU once aligned).
+  Trajectory Poses() const;
+  Eigen::Isometry3d LatestPose() const;
+  const std::vector<FixRecord>& fixes() const { return fixes_; }
+  int accepted() const { return accepted_; }
+  int rejected() const { return rejected_; }
+
+ private:
+  struct Node;
+  struct Attachment {
+    size_t node = 0;
+    Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  // antenna in the node's IMU frame
+  };
+  Attachment Attach(double t) const;
+  void TryAlign();
+  void Optimize(size_t first_free, int iterations);
+  Eigen::Isometry3d NodePose(size_t i) const;
+
+  GpsFusionConfig config_;
+  Eigen::Vector3d lever_arm_;
+  std::vector<std::unique_ptr<Node>> nodes_;
+  std::vector<FixRecord> fixes_;
+  std::vector<Attachment> attachments_;  // per fix
+  std::optional<YawAlignment> alignment_;
+  double start_height_m_ = 0;
+  double travelled_m_ = 0;
+  double travelled_at_last_fix_m_ = 0;
+  int accepted_ = 0, rejected_ = 0, rejections_in_a_row_ = 0;
+};
+
+}  // namespace galio

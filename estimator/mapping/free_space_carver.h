@@ -1,0 +1,127 @@
+// Moving-object removal for the final map by free-space carving on a voxel grid.
+//
+// Every scan votes on the voxels that hold map points: a voxel holding one of its endpoints is
+// a hit, a voxel its rays (sensor origin -> endpoint, 3D DDA) pass through is a miss. Votes are
+// counted once per scan and voxel, and a scan that hits a voxel never also misses it, so a
+// dense fan of rays cannot outvote one sighting, and a pole or a building edge that shares its
+// voxel with free space is not carved by the rays that pass it.
+//
+// The rule (IsFree): a voxel is free, and its points are dropped, when at least min_misses
+// scans saw through it and more than miss_ratio times as many scans saw through it as saw
+// something in it. A static surface returns a hit to nearly every scan whose rays reach it, so
+// it is seen through only by accident (noise, a ray clipping a voxel corner); a car that has
+// driven on, or had not yet arrived, is seen through by every scan from before and after the
+// few that saw it.
+//
+// Rays stop short of their endpoint by max(stop_min_m, stop_fraction * length): a ray that
+// meets the road at a grazing angle runs through the road's own voxels for a distance about
+// voxel size * range / sensor height before it lands, and would otherwise carve the road.
+//
+// Use: AddHits for every scan, then AddRays for every scan (with the same points), then
+// IsFree. Only voxels that hold a point are stored, so memory follows the map's surface, not
+// the volume the rays cross.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "estimator/mapping/voxel_hash_map.h"
+
+namespace galio {
+
+struct CarvingConfig {
+  bool enabled = true;             // remove what scans see through
+  double voxel_size_m = 0.3;       // edge of the free-space grid's voxels [m]
+  int ray_stride = 4;              // every n-th stored point of a scan is traced as a ray [-]
+  double max_ray_length_m = 60.0;  // longer rays are not traced (cost; they graze more) [m]
+  double stop_fraction = 0.2;      // rays stop this fraction of their length short [-]
+  double stop_min_m = 1.0;         // and at least this far short of the endpoint [m]
+  int min_misses = 3;              // scans that must see through a voxel to carve it [-]
+  double miss_ratio = 1.0;         // carved when misses > miss_ratio * hits [-]
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.Bool("enabled", &enabled, "remove map points that other scans see through (movers)");
+    v.Double("voxel_size_m", &voxel_size_m, "m", 0.05, 5, "free-space grid voxel edge");
+    v.Int("ray_stride", &ray_stride, "", 1, 1000, "trace every n-th stored point of a scan");
+    v.Double("max_ray_length_m", &max_ray_length_m, "m", 1, 200, "longest ray traced");
+    v.Double("stop_fraction", &stop_fraction, "", 0, 0.9,
+             "rays stop this fraction of their length before the endpoint (grazing road)");
+    v.Double("stop_min_m", &stop_min_m, "m", 0, 10, "rays stop at least this far before it");
+    v.Int("min_misses", &min_misses, "", 1, 100000, "scans that must see through a voxel");
+    v.Double("miss_ratio", &miss_ratio, "", 0, 1000,
+             "a voxel is carved when misses exceed this times its hits");
+  }
+};
+
+class FreeSpaceCarver {
+ public:
+  explicit FreeSpaceCarver(const CarvingConfig& config);
+
+  // Phase 1, once per scan: the scan's points in the world frame.
+  void AddHits(const std::vector<Eigen::Vector3d>& points_world);
+  // Phase 2, once per scan: the same points and the sensor origin, in the world frame.
+  void AddRays(const Eigen::Vector3d& origin_world,
+               const std::vector<Eigen::Vector3d>& points_world);
+  // After phase 2: whether the voxel holding p is free (its points belong to a mover).
+  bool IsFree(const Eigen::Vector3d& p_world) const;
+  // The same for many points: (*is_free)[i] for points_world[i].
+  void FindFree(const std::vector<Eigen::Vector3d>& points_world,
+                std::vector<uint8_t>* is_free) const;
+
+  size_t num_voxels() const { return voxels_.size(); }
+  size_t NumFreeVoxels() const;
+  size_t MemoryBytes() const;
+
+ private:
+  struct Voxel {
+    uint32_t hits = 0;       // scans with an endpoint here
+    uint32_t misses = 0;     // scans that passed through without one
+    int32_t hit_scan = -1;   // last AddHits scan with an endpoint here (count once a scan)
+    int32_t miss_scan = -1;  // last AddRays scan that passed through (count once a scan)
+  };
+  bool Free(const Voxel& v) const {
+    return static_cast<int64_t>(v.misses) >= config_.min_misses &&
+           v.misses > config_.miss_ratio * v.hits;
+  }
+
+  // Most voxels a ray crosses are empty. A bitmap answers "empty" for most of them from a
+  // megabyte or so that stays in cache, before the full table is probed: each 64-bit word holds
+  // the occupancy of a 4 x 4 x 4 block of voxels, blocks hashed to words (one word per ~4
+  // occupied voxels, so a few per cent false positives), and a ray stays in one word for several
+  // steps. Built when AddRays starts.
+  void BuildOccupancyBits();
+  struct BitAddress {
+    size_t word;
+    int bit;
+  };
+  BitAddress BitOf(const Eigen::Vector3i& ijk) const {
+    const uint32_t x = static_cast<uint32_t>(ijk.x()), y = static_cast<uint32_t>(ijk.y()),
+                   z = static_cast<uint32_t>(ijk.z());
+    const uint64_t h = (uint64_t{x >> 2} * 0x9e3779b97f4a7c15ULL) ^
+                       (uint64_t{y >> 2} * 0xc2b2ae3d27d4eb4fULL) ^
+                       (uint64_t{z >> 2} * 0x165667b19e3779f9ULL);
+    return {static_cast<size_t>(h >> words_shift_),
+            static_cast<int>((x & 3) | (y & 3) << 2 | (z & 3) << 4)};
+  }
+  bool MaybeOccupied(const Eigen::Vector3i& ijk) const {
+    const BitAddress a = BitOf(ijk);
+    return (bits_[a.word] >> a.bit) & 1;
+  }
+
+  CarvingConfig config_;
+  double inv_voxel_size_;
+  VoxelHashMap<Voxel> voxels_;
+  // AddRays' scratch: the voxels of the current scan's endpoints. Small, so it stays in cache
+  // (marking them in voxels_ instead would cost a miss per point).
+  VoxelHashMap<uint8_t> scan_endpoints_;
+  std::vector<uint64_t> bits_;
+  int words_shift_ = 64;  // 64 - log2(bits_.size())
+  // Number of the current scan, counted on through both phases so that a phase-2 mark never
+  // equals one left over from phase 1.
+  int32_t scan_ = -1;
+  bool rays_started_ = false;
+};
+
+}  // namespace galio

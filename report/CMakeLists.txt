@@ -1,0 +1,8 @@
+# Figures and the run report (report.md, metrics.json) for people reading a run's results.
+# Cairo stays private to this library: no header here includes it.
+file(GLOB GALIO_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+add_library(galio_report ${GALIO_REPORT_SOURCES})
+target_include_directories(galio_report PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(galio_report
+  PUBLIC galio_sim galio_estimator
+  PRIVATE PkgConfig::CAIRO galio_warnings)

@@ -1,0 +1,72 @@
+// GPS position and relative pose factors: residuals at known points and analytic Jacobians
+// against central differences through the pose manifold.
+#include <gtest/gtest.h>
+
+#include "estimator/factors/gps_position_factor.h"
+#include "estimator/factors/pose_manifold.h"
+#include "estimator/factors/relative_pose_factor.h"
+#include "estimator/geometry/so3.h"
+#include "tests/pose_jacobian_check.h"
+
+namespace galio {
+namespace {
+
+Eigen::Isometry3d Pose(const Eigen::Vector3d& p, const Eigen::Vector3d& rotvec) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = ExpSO3(rotvec);
+  T.translation() = p;
+  return T;
+}
+
+TEST(GpsPositionFactor, ZeroWhenTheAntennaIsAtTheFix) {
+  const Eigen::Isometry3d T = Pose({10, -4, 1}, {0.1, -0.2, 1.3});
+  const Eigen::Vector3d lever(0.3, -0.1, 0.8);
+  GpsPositionFactor f(T * lever, lever, Eigen::Matrix3d::Identity() * 0.5);
+  double x[7];
+  PoseToArray(T, x);
+  const double* p[] = {x};
+  double r[3];
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  EXPECT_LT(Eigen::Map<Eigen::Vector3d>(r).norm(), 1e-12);
+  // The lever arm matters: the IMU itself is not at the fix.
+  GpsPositionFactor no_lever(T * lever, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity());
+  ASSERT_TRUE(no_lever.Evaluate(p, r, nullptr));
+  EXPECT_NEAR(Eigen::Map<Eigen::Vector3d>(r).norm(), lever.norm(), 1e-9);
+}
+
+TEST(GpsPositionFactor, JacobianMatchesCentralDifferences) {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Random();
+  GpsPositionFactor f({3, 2, 1}, {0.4, 0.2, 1.1}, A * A.transpose() + Eigen::Matrix3d::Identity());
+  double x[7];
+  PoseToArray(Pose({2, 1, 0.5}, {0.3, -0.5, 2.0}), x);
+  test::ExpectPoseJacobiansMatch(f, {x});
+}
+
+TEST(RelativePoseFactor, ZeroAtTheMeasuredMotionAndInvariantToAGlobalTransform) {
+  const Eigen::Isometry3d Ti = Pose({1, 2, 3}, {0.1, 0.2, 0.3});
+  const Eigen::Isometry3d Tj = Pose({4, 0, 3.5}, {-0.2, 0.1, 1.0});
+  RelativePoseFactor f(Ti.inverse() * Tj, Eigen::Matrix<double, 6, 6>::Identity());
+  const Eigen::Isometry3d G = Pose({-50, 20, 7}, {0.02, -0.01, 2.5});
+  for (const Eigen::Isometry3d& g : {Eigen::Isometry3d::Identity(), G}) {
+    double xi[7], xj[7];
+    PoseToArray(g * Ti, xi);
+    PoseToArray(g * Tj, xj);
+    const double* p[] = {xi, xj};
+    double r[6];
+    ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+    EXPECT_LT((Eigen::Map<Eigen::Matrix<double, 6, 1>>(r)).norm(), 1e-9);
+  }
+}
+
+TEST(RelativePoseFactor, JacobiansMatchCentralDifferences) {
+  Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Random();
+  const Eigen::Matrix<double, 6, 6> S = A + 3 * Eigen::Matrix<double, 6, 6>::Identity();
+  RelativePoseFactor f(Pose({0.5, 0.1, -0.05}, {0.01, 0.02, 0.1}), S);
+  double xi[7], xj[7];
+  PoseToArray(Pose({1, 2, 3}, {0.3, -0.2, 0.9}), xi);
+  PoseToArray(Pose({1.7, 2.4, 2.8}, {0.1, 0.4, 1.6}), xj);
+  test::ExpectPoseJacobiansMatch(f, {xi, xj});
+}
+
+}  // namespace
+}  // namespace galio

@@ -1,0 +1,153 @@
+// Heading-free alignment and the GPS pose graph on synthetic drives: the yaw and offset are
+// recovered from noisy fixes, a 20 m jump is rejected, and the fused trajectory is closer to
+// the truth than both the drifting odometry and the raw fixes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "estimator/gnss/gps_pose_graph.h"
+#include "estimator/gnss/yaw_alignment.h"
+
+namespace galio {
+namespace {
+
+// A loop of 200 m x 100 m driven at 5 m/s, poses at 10 Hz (IMU frame, level).
+std::vector<StampedPose> Loop(double duration_s) {
+  std::vector<StampedPose> out;
+  const double perimeter = 600.0, speed = 5.0;
+  for (double t = 0; t <= duration_s + 1e-9; t += 0.1) {
+    double s = std::fmod(speed * t, perimeter);
+    Eigen::Vector2d p, d;
+    if (s < 200) { p << s, 0; d << 1, 0; }
+    else if ((s -= 200) < 100) { p << 200, s; d << 0, 1; }
+    else if ((s -= 100) < 200) { p << 200 - s, 100; d << -1, 0; }
+    else { s -= 200; p << 0, 100 - s; d << 0, -1; }
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = Eigen::AngleAxisd(std::atan2(d.y(), d.x()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    T.translation() << p, 1.5;
+    out.push_back({t, T});
+  }
+  return out;
+}
+
+Eigen::Isometry3d Yaw(double yaw, const Eigen::Vector3d& t) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = t;
+  return T;
+}
+
+TEST(YawAlignment, RecoversAKnownYawAndOffsetFromNoisyPositions) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, 2.0);
+  const Eigen::Isometry3d T_enu_odom = Yaw(1.1, {30, -12, 4});
+  std::vector<AlignmentPair> pairs;
+  for (const StampedPose& p : Loop(60)) {
+    if (std::fmod(p.t + 1e-9, 1.0) > 1e-6) continue;
+    const Eigen::Vector3d odom = p.T_world_body.translation();
+    pairs.push_back({odom, T_enu_odom * odom + Eigen::Vector3d(noise(rng), noise(rng), 0), 2.0});
+  }
+  const std::optional<YawAlignment> a = AlignYawAndOffset(pairs);
+  ASSERT_TRUE(a);
+  // 61 fixes of 2 m noise over a 300 m drive: the yaw to a few sigma of its predicted spread.
+  EXPECT_LT(a->yaw_sigma_rad, 0.02);
+  EXPECT_NEAR(a->yaw_rad, 1.1, 4 * a->yaw_sigma_rad);
+  EXPECT_LT((a->T_enu_odom.translation() - T_enu_odom.translation()).head<2>().norm(), 2.0);
+  EXPECT_NEAR(a->rms_residual_m, 2.0 * std::sqrt(2.0), 1.0);
+}
+
+TEST(YawAlignment, NeedsTwoDistinctPositions) {
+  EXPECT_FALSE(AlignYawAndOffset({}));
+  EXPECT_FALSE(AlignYawAndOffset({{{1, 2, 0}, {3, 4, 0}, 1.0}, {{1, 2, 0}, {3, 4, 0}, 1.0}}));
+}
+
+struct Drive {
+  std::vector<StampedPose> truth;     // ENU
+  std::vector<StampedPose> odometry;  // drifting, in a yawed odometry frame
+};
+
+// Odometry: the truth in a frame turned by 40 deg, with a yaw drift of 0.02 deg/s.
+Drive MakeDrive(double duration_s) {
+  Drive d;
+  d.truth = Loop(duration_s);
+  const Eigen::Isometry3d T_odom_enu = Yaw(0.7, Eigen::Vector3d::Zero()) *
+                                       Yaw(0, -d.truth.front().T_world_body.translation());
+  Eigen::Isometry3d T_odom = T_odom_enu * d.truth.front().T_world_body;
+  d.odometry.push_back({0, T_odom});
+  for (size_t i = 1; i < d.truth.size(); ++i) {
+    const Eigen::Isometry3d step =
+        d.truth[i - 1].T_world_body.inverse() * d.truth[i].T_world_body;
+    T_odom = T_odom * Yaw(0.02 * M_PI / 180 * 0.1, Eigen::Vector3d::Zero()) * step;
+    d.odometry.push_back({d.truth[i].t, T_odom});
+  }
+  return d;
+}
+
+TEST(GpsPoseGraph, AlignsRejectsAJumpAndBeatsOdometryAndRawFixes) {
+  const Drive d = MakeDrive(240);
+  const Eigen::Vector3d lever(0, 0, 0.3);
+  GpsFusionConfig config;
+  GpsPoseGraph graph(config, lever);
+  graph.SetStartHeight(1.5);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.5);
+  size_t next_fix_index = 10;  // a fix every 10 poses (1 Hz)
+  double raw_error = 0;
+  int raw_n = 0, jump_verdict_checked = 0;
+  for (size_t i = 0; i < d.odometry.size(); ++i) {
+    graph.AddOdometry(d.odometry[i].t, d.odometry[i].T_world_body);
+    if (i != next_fix_index) continue;
+    next_fix_index += 10;
+    GpsMeasurement m;
+    m.t = d.truth[i].t;
+    const Eigen::Vector3d antenna = d.truth[i].T_world_body * lever;
+    m.p_enu = antenna + Eigen::Vector3d(noise(rng), noise(rng), 3 * noise(rng));
+    m.sigma_m << 1.5, 1.5, 4.5;
+    const bool jump = m.t > 120 && !jump_verdict_checked;
+    if (jump) m.p_enu.x() += 20.0;  // multipath: a 20 m jump
+    const FixVerdict v = graph.AddFix(m);
+    if (jump) {
+      EXPECT_EQ(v, FixVerdict::kRejected);
+      jump_verdict_checked = 1;
+    } else {
+      raw_error += (m.p_enu - antenna).head<2>().norm();
+      ++raw_n;
+    }
+  }
+  ASSERT_TRUE(jump_verdict_checked);
+  ASSERT_TRUE(graph.aligned());
+  EXPECT_NEAR(graph.alignment()->yaw_rad, -0.7, 3 * graph.alignment()->yaw_sigma_rad + 0.01);
+  graph.Finish();
+  const Trajectory fused = graph.Poses();
+  double fused_error = 0, odom_error = 0;
+  const Eigen::Isometry3d T_enu_odom0 = graph.alignment()->T_enu_odom;
+  for (size_t i = 0; i < fused.size(); ++i) {
+    fused_error += (fused[i].T_world_body.translation() - d.truth[i].T_world_body.translation()).norm();
+    odom_error += (T_enu_odom0 * d.odometry[i].T_world_body.translation() -
+                   d.truth[i].T_world_body.translation()).norm();
+  }
+  fused_error /= fused.size();
+  odom_error /= fused.size();
+  raw_error /= raw_n;
+  // 240 fixes of 1.5 m per axis (raw mean error 1.9 m), odometry off by metres after
+  // 0.02 deg/s for 4 minutes: the fused trajectory beats both clearly.
+  EXPECT_LT(fused_error, 0.7 * raw_error);
+  EXPECT_LT(fused_error, 0.5 * odom_error);
+  EXPECT_LT(fused_error, 1.5);
+  EXPECT_GE(graph.rejected(), 1);
+}
+
+TEST(GpsPoseGraph, BeforeAlignmentPosesStayInTheOdometryFrame) {
+  GpsPoseGraph graph(GpsFusionConfig{}, Eigen::Vector3d::Zero());
+  const Eigen::Isometry3d T = Yaw(0.3, {1, 2, 0});
+  const Eigen::Isometry3d out = graph.AddOdometry(0.0, T);
+  EXPECT_FALSE(graph.aligned());
+  EXPECT_LT((out.matrix() - T.matrix()).norm(), 1e-12);
+  GpsMeasurement late;
+  late.t = 5.0;
+  EXPECT_THROW(graph.AddFix(late), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace galio
