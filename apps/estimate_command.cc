@@ -130,6 +130,13 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
     const std::optional<ScanEstimate> e = estimator.AddScan(scan);
     bar.Update("scans", static_cast<double>(i + 1) / n);
     if (!e) continue;
+    if (e->frame_change) {  // re-levelled: the earlier poses move with the map
+      for (StampedPose& p : odometry) p.T_world_body = *e->frame_change * p.T_world_body;
+      if (use_gps) graph.TransformOdometry(*e->frame_change);
+      if (!use_gps) {
+        for (StampedPose& p : online) p.T_world_body = *e->frame_change * p.T_world_body;
+      }
+    }
     // GPS: the odometry pose joins the graph, then every fix up to this revolution's time.
     const auto t_gps = std::chrono::steady_clock::now();
     Eigen::Isometry3d T_out = e->state.T_world_imu;

@@ -9,6 +9,7 @@
 #include "apps/decode_command.h"
 #include "apps/estimate_command.h"
 #include "apps/evaluate_command.h"
+#include "apps/run_command.h"
 #include "apps/simulate_command.h"
 #include "estimator/common/params.h"
 
@@ -19,6 +20,7 @@ int main(int argc, char** argv) {
   galio::AddEstimateCommand(&app);
   galio::AddEvaluateCommand(&app);
   galio::AddDecodeCommand(&app);
+  galio::AddRunCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

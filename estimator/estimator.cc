@@ -51,7 +51,8 @@ Estimator::Estimator(const EstimatorConfig& config, const Eigen::Isometry3d& T_i
       registration_(config.registration),
       propagator_(config.imu),
       map_(config.map),
-      window_(config.window, config.imu) {}
+      window_(config.window, config.imu),
+      gravity_(config.gravity, config.imu.gravity_mps2) {}
 
 void Estimator::AddImu(const ImuSample& sample) {
   if (!imu_.empty() && sample.t <= imu_.back().t) return;  // duplicates or reordering
@@ -102,8 +103,10 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   bool accepted = reg.success;
   if (fuse && reg.success) {
     const Eigen::Isometry3d d = predicted.T_world_imu.inverse() * reg.T_world_imu;
-    accepted = d.translation().norm() < config_.gate_translation_m &&
-               Eigen::AngleAxisd(d.rotation()).angle() < config_.gate_rotation_deg * M_PI / 180.0;
+    const double since = std::max(0.0, scan.t_end - last_accepted_t_ - (scan.t_end - state_.t));
+    accepted = d.translation().norm() < config_.gate_translation_m + config_.gate_growth_mps * since &&
+               Eigen::AngleAxisd(d.rotation()).angle() <
+                   (config_.gate_rotation_deg + config_.gate_growth_deg_per_s * since) * M_PI / 180.0;
   }
   // Zhang et al.'s remedy for degeneracy: the registration says nothing along the directions
   // it cannot observe, so the IMU alone decides them.
@@ -125,11 +128,13 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
+    const PreintegratedImu imu_copy = imu;
     window_.Add(predicted, std::move(imu),
                 accepted ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
                 information);
     window_.Optimize();
     next = window_.newest();
+    gravity_.Add(state_, next, imu_copy);
   } else {
     if (reg.success) next.T_world_imu = reg.T_world_imu;
     next.v_world = (next.T_world_imu.translation() - state_.T_world_imu.translation()) /
@@ -146,9 +151,16 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   next.t = scan.t_end;
   previous_state_ = state_;
   state_ = next;
+  if (fuse) {
+    if (const std::optional<GravityEstimate> g = gravity_.MaybeSolve(state_.t); g && g->apply) {
+      out.frame_change = ReLevel(*g);
+      out.relevelled_deg = g->tilt_rad * 180.0 / M_PI;
+    }
+  }
   const auto t_window = Clock::now();
 
   // 5. Map.
+  if (accepted) last_accepted_t_ = scan.t_end;
   if (accepted && !map_rebuilt) UpdateMap(map_set, state_.T_world_imu);
   TrimImu();
 
@@ -323,6 +335,22 @@ void Estimator::DeskewFeatures(const ScanFeatures& features, const ScanMotion& m
       for_registration->ground.push_back(for_map->ground[k * n_ground / max_ground]);
     }
   }
+}
+
+Eigen::Isometry3d Estimator::ReLevel(const GravityEstimate& g) {
+  const Eigen::Vector3d pivot = state_.T_world_imu.translation();
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = g.R_fix;
+  T.translation() = pivot - g.R_fix * pivot;
+  map_.Transform(T);
+  window_.Transform(T, g.accel_bias);
+  state_ = window_.newest();
+  if (previous_state_) {
+    previous_state_->T_world_imu = T * previous_state_->T_world_imu;
+    previous_state_->v_world = g.R_fix * previous_state_->v_world;
+  }
+  gravity_.Rotate(g.R_fix);
+  return T;
 }
 
 bool Estimator::DeskewLastScan(LidarScan* scan) const {

@@ -19,6 +19,7 @@
 #include "estimator/frontend/scan_features.h"
 #include "estimator/imu/imu_propagator.h"
 #include "estimator/imu/nav_state.h"
+#include "estimator/initialization/gravity_refinement.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/registration/scan_to_map.h"
 #include "estimator/window/sliding_window.h"
@@ -36,6 +37,10 @@ struct ScanEstimate {
   int edges = 0, surfaces = 0, ground = 0;  // features used
   int correspondences = 0;
   double frontend_ms = 0, registration_ms = 0, window_ms = 0, total_ms = 0;
+  double relevelled_deg = 0;  // the frame was turned this much to re-level it with gravity
+  // Set when it was: x_new = frame_change * x_old. Earlier outputs move by it too, so the whole
+  // trajectory stays in one frame (the map moved the same way).
+  std::optional<Eigen::Isometry3d> frame_change;
 };
 
 class Estimator {
@@ -63,6 +68,9 @@ class Estimator {
                       FeatureCloud* for_registration, FeatureCloud* for_map) const;
   void UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu);
   void TrimImu();
+  // Turns the whole estimate (map, window, states) by R_fix about the current position, so
+  // that the refined gravity points down the frame's -z again.
+  Eigen::Isometry3d ReLevel(const GravityEstimate& g);
   // Moving start: gravity from the LiDAR-only revolutions and the IMU, frame and map corrected.
   NavState FinishBootstrap();
 
@@ -80,12 +88,14 @@ class Estimator {
   ImuPropagator propagator_;
   VoxelMap map_;
   SlidingWindow window_;
+  GravityRefinement gravity_;
   std::vector<ImuSample> imu_;  // recent samples, sorted by time
   bool initialized_ = false;
   NavState state_;
   std::optional<ScanMotion> last_motion_;  // the de-skew motion of the last revolution
   std::optional<NavState> previous_state_;  // the state one scan earlier (velocity, CV model)
-  int bootstrap_scans_ = 0;  // moving start: LiDAR-only revolutions left before the IMU joins
+  int bootstrap_scans_ = 0;
+  double last_accepted_t_ = 0;  // [s] the last registration the gate let through  // moving start: LiDAR-only revolutions left before the IMU joins
 };
 
 }  // namespace galio

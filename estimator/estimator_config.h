@@ -9,6 +9,7 @@
 #include "estimator/gnss/gps_pose_graph.h"
 #include "estimator/imu/imu_noise.h"
 #include "estimator/initialization/gravity_alignment.h"
+#include "estimator/initialization/gravity_refinement.h"
 #include "estimator/mapping/map_builder.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/registration/scan_to_map.h"
@@ -29,8 +30,13 @@ struct EstimatorConfig {
   bool project_degenerate = false;  // drop the registration's information along degenerate axes
   double gate_translation_m = 0.25;  // registrations farther than this from the IMU prediction
   double gate_rotation_deg = 0.5;   // (or turned more) are rejected as wrong matches
+  // The IMU prediction drifts while registrations are rejected, so the gate widens with the
+  // time since the last accepted one; otherwise one bad stretch would lock the LiDAR out.
+  double gate_growth_mps = 0.5;      // [m/s]
+  double gate_growth_deg_per_s = 0.5;  // [deg/s]
   ImuNoiseConfig imu;
   InitializationConfig init;
+  GravityRefinementConfig gravity;
   FeatureExtractionConfig features;
   DeskewConfig deskew;
   ScanToMapConfig registration;
@@ -56,10 +62,15 @@ struct EstimatorConfig {
              "reject a registration this far from the IMU prediction");
     v.Double("gate_rotation_deg", &gate_rotation_deg, "deg", 0.01, 180,
              "reject a registration turned this far from the IMU prediction");
+    v.Double("gate_growth_mps", &gate_growth_mps, "m/s", 0, 100,
+             "translation gate growth per second since the last accepted registration");
+    v.Double("gate_growth_deg_per_s", &gate_growth_deg_per_s, "deg/s", 0, 100,
+             "rotation gate growth per second since the last accepted registration");
     v.Bool("register_less_flat", &register_less_flat,
            "register the denser less-flat surface set instead of the flattest points");
     v.Group("imu", &imu);
     v.Group("init", &init);
+    v.Group("gravity", &gravity);
     v.Group("features", &features);
     v.Group("deskew", &deskew);
     v.Group("registration", &registration);

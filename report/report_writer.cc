@@ -49,7 +49,8 @@ std::string JsonMethods(const std::vector<MethodMetrics>& methods, const std::st
   o << "[";
   for (size_t i = 0; i < methods.size(); ++i) {
     const MethodMetrics& m = methods[i];
-    o << (i ? "," : "") << "\n" << indent << "{\"name\": " << JsonString(m.name) << ",\n"
+    o << (i ? "," : "") << "\n"
+      << indent << "{\"name\": " << JsonString(m.name) << ",\n"
       << indent << " \"position_error_m\": " << JsonStats(m.position_error_m) << ",\n"
       << indent << " \"rpe\": ";
     if (m.rpe) {
@@ -103,8 +104,8 @@ std::string ReportMarkdown(const RunReport& r) {
                 r.rpe_segment_m);
   o << line;
   for (const MethodTable& table : r.more_tables) {
-    o << "## " << table.title << "\n\n- alignment to the truth before comparing: "
-      << table.alignment << "\n\n"
+    o << "## " << table.title
+      << "\n\n- alignment to the truth before comparing: " << table.alignment << "\n\n"
       << MethodTableMarkdown(table.methods, r.rpe_segment_m) << "\n";
   }
 

@@ -57,9 +57,9 @@ struct RunReport {
   std::vector<MethodTable> more_tables;  // after the main table, in order
   std::optional<RunTiming> timing;
   std::optional<double> peak_memory_mb;  // [MB] the process's peak resident set
-  std::optional<int> gps_fixes;     // valid fixes in the data
-  std::optional<int> gps_used;      // fixes the estimator fused
-  std::optional<int> gps_rejected;  // fixes the estimator refused (outlier gate)
+  std::optional<int> gps_fixes;          // valid fixes in the data
+  std::optional<int> gps_used;           // fixes the estimator fused
+  std::optional<int> gps_rejected;       // fixes the estimator refused (outlier gate)
   std::vector<ReportFigure> figures;
   std::vector<std::pair<std::string, std::string>> config;  // key, value as the run used them
 };

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -27,9 +28,10 @@ namespace fs = std::filesystem;
 class MapIo : public ::testing::Test {
  protected:
   void SetUp() override {
+    // Named by process and test: several people may run the tests on one machine.
     dir_ = fs::temp_directory_path() /
-           ("galio_map_io_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("galio_map_io_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

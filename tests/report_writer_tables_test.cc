@@ -26,7 +26,8 @@ RunReport Example() {
   r.scene = "block";
   r.seed = 4;
   r.methods = {Row("ours", 0.5), Row("odometry", 1.0), Row("raw GPS fixes", 8.0)};
-  r.more_tables.push_back({"Position error, SE(3)-aligned", "SE(3) over the whole run",
+  r.more_tables.push_back({"Position error, SE(3)-aligned",
+                           "SE(3) over the whole run",
                            {Row("ours", 0.25), Row("odometry", 0.125)}});
   r.timing = RunTiming{100, 3.5, 20.0, 40.0};
   r.peak_memory_mb = 812.4;

@@ -115,7 +115,9 @@ LidarScan ReadPcd(const std::string& path) {
     if (sizes[i] != 1 && sizes[i] != 2 && sizes[i] != 4 && sizes[i] != 8) {
       Fail(path, "field '" + names[i] + "' has size " + std::to_string(sizes[i]));
     }
-    if (counts[i] < 1) Fail(path, "field '" + names[i] + "' has count " + std::to_string(counts[i]));
+    if (counts[i] < 1) {
+      Fail(path, "field '" + names[i] + "' has count " + std::to_string(counts[i]));
+    }
   }
   std::map<std::string, Field> fields;
   size_t stride = 0;

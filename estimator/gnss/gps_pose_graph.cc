@@ -217,6 +217,13 @@ void GpsPoseGraph::Optimize(size_t first_free, int iterations) {
   ceres::Solve(options, &problem, &summary);
 }
 
+void GpsPoseGraph::TransformOdometry(const Eigen::Isometry3d& T) {
+  for (auto& n : nodes_) {
+    n->T_odom_imu = T * n->T_odom_imu;
+    if (!alignment_) PoseToArray(n->T_odom_imu, n->x);
+  }
+}
+
 void GpsPoseGraph::Finish() {
   if (alignment_) Optimize(0, config_.final_iterations);
 }

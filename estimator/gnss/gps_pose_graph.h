@@ -115,6 +115,9 @@ class GpsPoseGraph {
   // Without use_height: the ENU height of the odometry frame's origin (the first IMU pose),
   // e.g. the origin's height plus the IMU's height above the road at the start [m].
   void SetStartHeight(double z_enu) { start_height_m_ = z_enu; }
+  // The odometry frame changed (x_new = T x_old, e.g. re-levelled): the stored odometry poses
+  // follow, so the increments stay those of one frame.
+  void TransformOdometry(const Eigen::Isometry3d& T);
   // Re-optimises the whole drive (call once at the end).
   void Finish();
 

@@ -45,8 +45,16 @@ void FreeSpaceCarver::AddRays(const Eigen::Vector3d& origin_world,
     scan_endpoints_.FindOrInsert(VoxelCoordinates(p, inv_voxel_size_));
   }
   VoxelCoordinates(origin_world, inv_voxel_size_);  // throws for a bad origin
-  auto miss = [this](const Eigen::Vector3i& ijk) {
-    if (!MaybeOccupied(ijk)) return;
+  // A ray crosses about four voxels per block, so the block's occupancy word is looked up once.
+  Eigen::Vector3i word_block(INT32_MIN, 0, 0);
+  uint64_t word = 0;
+  auto miss = [&](const Eigen::Vector3i& ijk) {
+    const Eigen::Vector3i block(ijk.x() >> 2, ijk.y() >> 2, ijk.z() >> 2);
+    if (block != word_block) {
+      word_block = block;
+      word = bits_[WordOf(ijk)];
+    }
+    if (!((word >> BitIn(ijk)) & 1)) return;
     Voxel* v = voxels_.Find(ijk);
     if (!v || v->miss_scan == scan_ || scan_endpoints_.Find(ijk)) return;
     v->miss_scan = scan_;
@@ -69,8 +77,7 @@ void FreeSpaceCarver::BuildOccupancyBits() {
   words_shift_ = 64 - log2_words;
   bits_.assign(size_t{1} << log2_words, 0);
   voxels_.ForEach([this](const Eigen::Vector3i& ijk, const Voxel&) {
-    const BitAddress a = BitOf(ijk);
-    bits_[a.word] |= uint64_t{1} << a.bit;
+    bits_[WordOf(ijk)] |= uint64_t{1} << BitIn(ijk);
   });
 }
 

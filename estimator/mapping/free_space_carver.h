@@ -86,28 +86,20 @@ class FreeSpaceCarver {
            v.misses > config_.miss_ratio * v.hits;
   }
 
-  // Most voxels a ray crosses are empty. A bitmap answers "empty" for most of them from a
-  // megabyte or so that stays in cache, before the full table is probed: each 64-bit word holds
+  // Most voxels a ray crosses are empty. A bitmap answers "empty" for most of them from a few
+  // megabytes that stay in cache, before the full table is probed: each 64-bit word holds
   // the occupancy of a 4 x 4 x 4 block of voxels, blocks hashed to words (one word per ~4
   // occupied voxels, so a few per cent false positives), and a ray stays in one word for several
   // steps. Built when AddRays starts.
   void BuildOccupancyBits();
-  struct BitAddress {
-    size_t word;
-    int bit;
-  };
-  BitAddress BitOf(const Eigen::Vector3i& ijk) const {
-    const uint32_t x = static_cast<uint32_t>(ijk.x()), y = static_cast<uint32_t>(ijk.y()),
-                   z = static_cast<uint32_t>(ijk.z());
-    const uint64_t h = (uint64_t{x >> 2} * 0x9e3779b97f4a7c15ULL) ^
-                       (uint64_t{y >> 2} * 0xc2b2ae3d27d4eb4fULL) ^
-                       (uint64_t{z >> 2} * 0x165667b19e3779f9ULL);
-    return {static_cast<size_t>(h >> words_shift_),
-            static_cast<int>((x & 3) | (y & 3) << 2 | (z & 3) << 4)};
+  size_t WordOf(const Eigen::Vector3i& ijk) const {
+    const uint64_t h = (uint64_t{static_cast<uint32_t>(ijk.x()) >> 2} * 0x9e3779b97f4a7c15ULL) ^
+                       (uint64_t{static_cast<uint32_t>(ijk.y()) >> 2} * 0xc2b2ae3d27d4eb4fULL) ^
+                       (uint64_t{static_cast<uint32_t>(ijk.z()) >> 2} * 0x165667b19e3779f9ULL);
+    return static_cast<size_t>(h >> words_shift_);
   }
-  bool MaybeOccupied(const Eigen::Vector3i& ijk) const {
-    const BitAddress a = BitOf(ijk);
-    return (bits_[a.word] >> a.bit) & 1;
+  static int BitIn(const Eigen::Vector3i& ijk) {
+    return (ijk.x() & 3) | (ijk.y() & 3) << 2 | (ijk.z() & 3) << 4;
   }
 
   CarvingConfig config_;

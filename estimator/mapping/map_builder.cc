@@ -109,38 +109,45 @@ void MapBuilder::PlaceScan(const StoredScan& scan, const Eigen::Isometry3d& T_wo
   }
 }
 
-MapCloud MapBuilder::Build(const PoseAt& T_world_imu_at, MapBuildStats* stats_out) const {
-  MapBuildStats stats;
-  std::vector<std::optional<Eigen::Isometry3d>> poses(scans_.size());
+MapBuilder::Poses MapBuilder::LookUpPoses(const PoseAt& T_world_imu_at,
+                                          MapBuildStats* stats) const {
+  Poses poses(scans_.size());
   for (size_t i = 0; i < scans_.size(); ++i) {
     poses[i] = T_world_imu_at(scans_[i].t);
     if (poses[i]) {
-      ++stats.scans_used;
-      stats.points_in += scans_[i].points.size();
+      ++stats->scans_used;
+      stats->points_in += scans_[i].points.size();
     } else {
-      ++stats.scans_without_pose;
+      ++stats->scans_without_pose;
     }
   }
-  std::vector<Eigen::Vector3d> world;
-  std::vector<float> intensities;
+  return poses;
+}
 
-  // Moving objects: every scan's hits, then every scan's rays (free_space_carver.h).
-  std::optional<FreeSpaceCarver> carver;
-  if (config_.carving.enabled) {
-    carver.emplace(config_.carving);
-    for (size_t i = 0; i < scans_.size(); ++i) {
-      if (!poses[i]) continue;
-      PlaceScan(scans_[i], *poses[i], &world);
-      carver->AddHits(world);
-    }
-    for (size_t i = 0; i < scans_.size(); ++i) {
-      if (!poses[i]) continue;
-      PlaceScan(scans_[i], *poses[i], &world);
-      carver->AddRays(*poses[i] * scans_[i].sensor_origin_body, world);
-    }
-    stats.carving_voxels = carver->num_voxels();
-    stats.carved_voxels = carver->NumFreeVoxels();
+std::optional<FreeSpaceCarver> MapBuilder::Carve(const Poses& poses, MapBuildStats* stats) const {
+  if (!config_.carving.enabled) return std::nullopt;
+  // Every scan's hits, then every scan's rays (free_space_carver.h).
+  std::optional<FreeSpaceCarver> carver(config_.carving);
+  std::vector<Eigen::Vector3d> world;
+  for (size_t i = 0; i < scans_.size(); ++i) {
+    if (!poses[i]) continue;
+    PlaceScan(scans_[i], *poses[i], &world);
+    carver->AddHits(world);
   }
+  for (size_t i = 0; i < scans_.size(); ++i) {
+    if (!poses[i]) continue;
+    PlaceScan(scans_[i], *poses[i], &world);
+    carver->AddRays(*poses[i] * scans_[i].sensor_origin_body, world);
+  }
+  stats->carving_voxels = carver->num_voxels();
+  stats->carved_voxels = carver->NumFreeVoxels();
+  return carver;
+}
+
+MapCloud MapBuilder::Build(const PoseAt& T_world_imu_at, MapBuildStats* stats_out) const {
+  MapBuildStats stats;
+  const Poses poses = LookUpPoses(T_world_imu_at, &stats);
+  const std::optional<FreeSpaceCarver> carver = Carve(poses, &stats);
 
   // What remains, one centroid per output voxel. Sums are kept relative to the voxel's corner
   // in float: exact enough (micrometres) at half the memory of world-frame doubles.
@@ -152,6 +159,8 @@ MapCloud MapBuilder::Build(const PoseAt& T_world_imu_at, MapBuildStats* stats_ou
   const double voxel = config_.voxel_size_m;
   const double inv_voxel = 1.0 / voxel;
   VoxelHashMap<Cell> cells;
+  std::vector<Eigen::Vector3d> world;
+  std::vector<float> intensities;
   std::vector<uint8_t> is_free;
   for (size_t i = 0; i < scans_.size(); ++i) {
     if (!poses[i]) continue;

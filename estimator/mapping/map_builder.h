@@ -97,6 +97,10 @@ class MapBuilder {
     Eigen::Vector3d sensor_origin_body = Eigen::Vector3d::Zero();
     std::vector<PackedPoint> points;
   };
+  using Poses = std::vector<std::optional<Eigen::Isometry3d>>;  // per stored scan
+  Poses LookUpPoses(const PoseAt& T_world_imu_at, MapBuildStats* stats) const;
+  // The free-space votes of every scan with a pose; nullopt when carving is off.
+  std::optional<FreeSpaceCarver> Carve(const Poses& poses, MapBuildStats* stats) const;
   // A stored scan's points in the world frame (and their intensities when asked).
   static void PlaceScan(const StoredScan& scan, const Eigen::Isometry3d& T_world_imu,
                         std::vector<Eigen::Vector3d>* points_world,

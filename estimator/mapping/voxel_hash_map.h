@@ -11,7 +11,10 @@
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#ifdef __linux__
 #include <sys/mman.h>
+#endif
 
 namespace galio {
 
@@ -115,16 +118,9 @@ class VoxelHashMap {
     };
     return Eigen::Vector3i(field(0), field(1), field(2));
   }
-  // Neighbouring voxels share cache lines and pages: a 4 x 4 x 4 block of voxels owns an
-  // aligned run of 64 slots, chosen by Fibonacci hashing of the block's key (the top bits of
-  // key * 2^64 / phi), and each voxel starts probing at its place within the run. A scan, a ray
-  // or a surface touches a few blocks at a time, so most probes hit memory touched just before.
+  // Fibonacci hashing: the top bits of key * 2^64 / phi index the table.
   size_t Home(uint64_t key) const {
-    constexpr uint64_t kLow2 = 3 | (uint64_t{3} << kKeyBits) | (uint64_t{3} << (2 * kKeyBits));
-    const uint64_t block = key & ~kLow2;
-    const uint64_t local =
-        (key & 3) | ((key >> (kKeyBits - 2)) & 12) | ((key >> (2 * kKeyBits - 4)) & 48);
-    return (static_cast<size_t>((block * 0x9e3779b97f4a7c15ULL) >> (shift_ + 6)) << 6) | local;
+    return static_cast<size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift_);
   }
   // Slot holding key, or the empty slot where it would go.
   size_t Probe(uint64_t key) const {
@@ -133,18 +129,23 @@ class VoxelHashMap {
     return i;
   }
   void Allocate(int bits) {
-    slots_.clear();
-    slots_.shrink_to_fit();
+    slots_ = std::vector<Slot>();
     slots_.reserve(size_t{1} << bits);
-    {
-      const uintptr_t a = reinterpret_cast<uintptr_t>(slots_.data());
-      const uintptr_t lo = (a + (2u << 20) - 1) & ~uintptr_t((2u << 20) - 1);
-      const uintptr_t hi = (a + (sizeof(Slot) << bits)) & ~uintptr_t((2u << 20) - 1);
-      if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
-    }
+    AdviseHugePages(slots_.data(), sizeof(Slot) << bits);
     slots_.assign(size_t{1} << bits, Slot{});
     mask_ = slots_.size() - 1;
     shift_ = 64 - bits;
+  }
+  // A table of hundreds of megabytes probed at random spends much of its time on TLB misses;
+  // transparent huge pages (2 MB) cut them (the output map builds about 40 % faster). Only a
+  // hint: the kernel may ignore it.
+  static void AdviseHugePages(const void* data, size_t bytes) {
+#ifdef __linux__
+    constexpr uintptr_t kHuge = uintptr_t{2} << 20;
+    const uintptr_t begin = reinterpret_cast<uintptr_t>(data);
+    const uintptr_t lo = (begin + kHuge - 1) & ~(kHuge - 1), hi = (begin + bytes) & ~(kHuge - 1);
+    if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
+#endif
   }
   void Grow() {
     std::vector<Slot> old;

@@ -152,4 +152,13 @@ std::vector<Eigen::Vector3d> VoxelMap::Points(FeatureClass c) const {
   return out;
 }
 
+void VoxelMap::Transform(const Eigen::Isometry3d& T) {
+  for (int c = 0; c < kFeatureClassCount; ++c) {
+    std::vector<Eigen::Vector3d> points = Points(static_cast<FeatureClass>(c));
+    for (Eigen::Vector3d& p : points) p = T * p;
+    grids_[c].Clear();
+    Insert(static_cast<FeatureClass>(c), points);
+  }
+}
+
 }  // namespace galio

@@ -66,6 +66,8 @@ class VoxelMap {
   // Returns the number of points removed.
   size_t RemoveFarFrom(const Eigen::Vector3d& position_world);
   void Clear();
+  // Moves every point by T (the world frame changed), re-hashing them.
+  void Transform(const Eigen::Isometry3d& T);
 
   // The up to k points of class c nearest to query within radius_m (<= max_query_radius_m),
   // nearest first: writes points[0..n) and their squared distances, returns n. The arrays must

@@ -17,50 +17,45 @@ namespace galio {
 template <class Visit>
 void TraverseVoxels(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double inv_voxel_size,
                     Visit&& visit) {
-  const Eigen::Vector3d a = from * inv_voxel_size;
-  const Eigen::Vector3d b = to * inv_voxel_size;
-  const Eigen::Vector3d d = b - a;
-  Eigen::Vector3i ijk(static_cast<int>(std::floor(a.x())), static_cast<int>(std::floor(a.y())),
-                      static_cast<int>(std::floor(a.z())));
-  const Eigen::Vector3i last(static_cast<int>(std::floor(b.x())),
-                             static_cast<int>(std::floor(b.y())),
-                             static_cast<int>(std::floor(b.z())));
-  Eigen::Vector3i step;
-  Eigen::Vector3d t_next;   // segment parameter in [0, 1] of the next boundary on each axis
-  Eigen::Vector3d t_delta;  // parameter span of one voxel on each axis
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 3; ++i) {
-    if (d[i] > 0) {
-      step[i] = 1;
-      t_delta[i] = 1.0 / d[i];
-      t_next[i] = (ijk[i] + 1 - a[i]) * t_delta[i];
-    } else if (d[i] < 0) {
-      step[i] = -1;
-      t_delta[i] = -1.0 / d[i];
-      t_next[i] = (a[i] - ijk[i]) * t_delta[i];
-    } else {
-      step[i] = 0;
-      t_delta[i] = kInf;
-      t_next[i] = kInf;
-    }
-  }
-  // The step count is fixed by the end voxels, so rounding in t_next can never run away.
-  const int steps =
-      std::abs(last.x() - ijk.x()) + std::abs(last.y() - ijk.y()) + std::abs(last.z() - ijk.z());
-  visit(static_cast<const Eigen::Vector3i&>(ijk));
+  // Per axis: current voxel, last voxel, step direction, the segment parameter in [0, 1] of the
+  // next boundary and the parameter span of one voxel. Scalars rather than arrays, so the loop
+  // runs in registers.
+  struct Axis {
+    int i, last, step;
+    double t_next, t_delta;
+  };
+  auto setup = [&](double a, double b) {
+    Axis x;
+    x.i = static_cast<int>(std::floor(a));
+    x.last = static_cast<int>(std::floor(b));
+    const double d = b - a;
+    x.step = d > 0 ? 1 : -1;
+    x.t_delta = d != 0 ? std::abs(1.0 / d) : kInf;
+    x.t_next = d > 0 ? (x.i + 1 - a) * x.t_delta : (a - x.i) * x.t_delta;
+    // An axis at its last voxel never steps again: rounding in t_next cannot overshoot it, and
+    // the step count below is exact.
+    if (x.i == x.last) x.t_next = kInf;
+    return x;
+  };
+  Axis x = setup(from.x() * inv_voxel_size, to.x() * inv_voxel_size);
+  Axis y = setup(from.y() * inv_voxel_size, to.y() * inv_voxel_size);
+  Axis z = setup(from.z() * inv_voxel_size, to.z() * inv_voxel_size);
+  const int steps = std::abs(x.last - x.i) + std::abs(y.last - y.i) + std::abs(z.last - z.i);
+  auto advance = [kInf](Axis* a) {
+    a->i += a->step;
+    a->t_next = a->i == a->last ? kInf : a->t_next + a->t_delta;
+  };
+  visit(Eigen::Vector3i(x.i, y.i, z.i));
   for (int n = 0; n < steps; ++n) {
-    int axis = t_next.x() < t_next.y() ? 0 : 1;
-    if (t_next.z() < t_next[axis]) axis = 2;
-    // Rounding can pick an axis already at its last voxel; the others still have steps left.
-    if (ijk[axis] == last[axis]) {
-      axis = -1;
-      for (int i = 0; i < 3; ++i) {
-        if (ijk[i] != last[i] && (axis < 0 || t_next[i] < t_next[axis])) axis = i;
-      }
+    if (x.t_next <= y.t_next && x.t_next <= z.t_next) {
+      advance(&x);
+    } else if (y.t_next <= z.t_next) {
+      advance(&y);
+    } else {
+      advance(&z);
     }
-    ijk[axis] += step[axis];
-    t_next[axis] += t_delta[axis];
-    visit(static_cast<const Eigen::Vector3i&>(ijk));
+    visit(Eigen::Vector3i(x.i, y.i, z.i));
   }
 }
 

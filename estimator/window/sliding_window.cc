@@ -130,6 +130,24 @@ bool SlidingWindow::Optimize() {
   return true;
 }
 
+void SlidingWindow::Transform(const Eigen::Isometry3d& T,
+                              const std::optional<Eigen::Vector3d>& accel_bias) {
+  for (auto& s : states_) {
+    NavState n = NavStateFromBlocks(s->t, s->pose, s->speed_bias);
+    n.T_world_imu = T * n.T_world_imu;
+    n.v_world = T.linear() * n.v_world;
+    if (accel_bias) n.accel_bias = *accel_bias;
+    NavStateToBlocks(n, s->pose, s->speed_bias);
+    if (s->lidar_pose) {
+      // The registration's information is in [dp world, dtheta body]: the world part turns.
+      *s->lidar_pose = T * *s->lidar_pose;
+      Eigen::Matrix<double, 6, 6> R6 = Eigen::Matrix<double, 6, 6>::Identity();
+      R6.block<3, 3>(0, 0) = T.linear();
+      s->lidar_sqrt_info = s->lidar_sqrt_info * R6.transpose();
+    }
+  }
+}
+
 NavState SlidingWindow::at(size_t i) const {
   const State& s = *states_.at(i);
   return NavStateFromBlocks(s.t, s.pose, s.speed_bias);

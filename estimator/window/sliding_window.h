@@ -71,6 +71,10 @@ class SlidingWindow {
   // keep their previous values).
   bool Optimize();
 
+  // The world frame changed: x_new = T x_old for every pose and velocity; with accel_bias,
+  // every state takes that bias (the one that goes with the new frame).
+  void Transform(const Eigen::Isometry3d& T, const std::optional<Eigen::Vector3d>& accel_bias);
+
   size_t size() const { return states_.size(); }
   bool empty() const { return states_.empty(); }
   NavState newest() const;
