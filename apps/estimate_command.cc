@@ -14,6 +14,7 @@
 #include "apps/gps_input.h"
 #include "drivers/files/map_io.h"
 #include "estimator/estimator.h"
+#include "estimator/frontend/voxel_filter.h"
 #include "estimator/geodesy/local_enu.h"
 #include "estimator/gnss/gps_pose_graph.h"
 #include "estimator/mapping/map_builder.h"
@@ -96,6 +97,10 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   GpsPoseGraph graph(config.gps, dataset.info().gnss_lever_arm_m);
   MapBuilder map_builder(config.map_output);
   const Eigen::Vector3d lidar_in_imu = dataset.info().T_imu_lidar.translation();
+  VoxelDownsampler thinning(0.5 * config.map_output.scan_voxel_size_m);
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<int32_t> chosen;
+  LidarScan map_input;
 
   Trajectory odometry, online;
   FILE* timing = OpenOrThrow(run.Path("timing.csv"));
@@ -154,7 +159,18 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
       said_aligned = graph.aligned();
     }
     const auto t_map = std::chrono::steady_clock::now();
-    if (estimator.DeskewLastScan(&scan)) map_builder.AddScan(e->t, scan, lidar_in_imu);
+    if (o.write_map) {
+      // Thin the revolution to the map builder's resolution before de-skewing: the map keeps
+      // one point per scan voxel anyway, and de-skewing is the costly part.
+      map_input.t_start = scan.t_start;
+      map_input.t_end = scan.t_end;
+      positions.clear();
+      for (const LidarPoint& p : scan.points) positions.emplace_back(p.x, p.y, p.z);
+      thinning.Downsample(positions, &chosen);
+      map_input.points.clear();
+      for (int32_t k : chosen) map_input.points.push_back(scan.points[k]);
+      if (estimator.DeskewLastScan(&map_input)) map_builder.AddScan(e->t, map_input, lidar_in_imu);
+    }
     const auto t_done = std::chrono::steady_clock::now();
     const double gps_ms = std::chrono::duration<double, std::milli>(t_map - t_gps).count();
     const double map_ms = std::chrono::duration<double, std::milli>(t_done - t_map).count();
@@ -199,7 +215,7 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   WriteTum(run.Path("trajectory.tum"), final_poses);
   WriteTum(run.Path("trajectory_online.tum"), online);
   if (use_gps) WriteTum(run.Path("trajectory_odometry.tum"), odometry);
-  WriteRunMap(run, map_builder, final_poses);
+  if (o.write_map) WriteRunMap(run, map_builder, final_poses);
   run.Commit();
   if (!o.quiet) {
     std::printf("trajectory: %s/trajectory.tum (%zu poses of %zu revolutions)\n",

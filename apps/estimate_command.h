@@ -19,6 +19,7 @@ struct EstimateOptions {
   bool overwrite = false;
   bool print_config = false;
   bool quiet = false;     // no progress bar, no summary line
+  bool write_map = true;  // map.pcd (the baselines of `galio run` skip it)
   double duration_s = 0;  // [s] 0: the whole dataset
 };
 

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -168,18 +169,29 @@ void Run(const RunOptions& o) {
   estimate.sets = config.estimator_sets;
   estimate.quiet = true;
   estimate.duration_s = o.duration_s;
+  // The baseline runs on the second core meanwhile (and builds no map).
+  EstimateOptions baseline = estimate;
+  baseline.out_dir = run.Path("lidar_inertial");
+  baseline.no_gps = true;
+  baseline.write_map = false;
+  std::future<EstimateSummary> li_future =
+      std::async(std::launch::async, [baseline] { return RunEstimate(baseline); });
   estimate.out_dir = run.Path("ours");
   estimate.no_gps = false;
-  const EstimateSummary ours = RunEstimate(estimate);
+  EstimateSummary ours;
+  try {
+    ours = RunEstimate(estimate);
+  } catch (...) {
+    li_future.wait();  // never leave the thread writing into a folder being removed
+    throw;
+  }
   Stage(2, std::string(kOursName) +
                Format(": %.0f revolutions in %.1f s (%.1fx real time)", ours.revolutions,
                       ours.wall_s, data_s / ours.wall_s) +
                Format("; GPS %.0f fixes, %.0f fused, %.0f rejected", ours.gps_fixes, ours.gps_used,
                       ours.gps_rejected) +
                (ours.gps_aligned ? "" : "; never aligned to ENU"));
-  estimate.out_dir = run.Path("lidar_inertial");
-  estimate.no_gps = true;
-  const EstimateSummary li = RunEstimate(estimate);
+  const EstimateSummary li = li_future.get();
   Stage(3,
         std::string(kLidarInertialName) + Format(": %.0f revolutions in %.1f s (%.1fx real time)",
                                                  li.revolutions, li.wall_s, data_s / li.wall_s));

@@ -99,7 +99,9 @@ class Fields {
     if (s.empty() && h.empty()) return std::nullopt;
     const size_t dot = s.find('.');
     const size_t int_end = dot == std::string::npos ? s.size() : dot;
-    if (int_end < 3 || !IsDigits(s, 0, int_end) ||
+    // ddmm (latitude) or dddmm (longitude): at most three digits of degrees, so a long digit
+    // string cannot wrap around into a plausible angle.
+    if (int_end < 3 || int_end > 5 || !IsDigits(s, 0, int_end) ||
         (dot != std::string::npos && dot + 1 < s.size() && !IsDigits(s, dot + 1, s.size()))) {
       Fail(i, "not (d)ddmm.mmmm");
     }

@@ -28,7 +28,7 @@
 namespace galio {
 
 struct MapBuilderConfig {
-  double voxel_size_m = 0.1;        // output map: one point (centroid) per voxel [m]
+  double voxel_size_m = 0.2;        // output map: one point (centroid) per voxel [m]
   double scan_voxel_size_m = 0.15;  // each stored scan: one point per voxel, body frame [m]
   double min_range_m = 1.0;         // points nearer the sensor are dropped (own vehicle) [m]
   double max_range_m = 80.0;        // points farther are dropped (sparse, least accurate) [m]
