@@ -88,6 +88,10 @@ TEST(GpsPoseGraph, AlignsRejectsAJumpAndBeatsOdometryAndRawFixes) {
   const Drive d = MakeDrive(240);
   const Eigen::Vector3d lever(0, 0, 0.3);
   GpsFusionConfig config;
+  // This odometry drifts far more than the LiDAR-inertial one (0.002 deg per revolution):
+  // the graph is told so.
+  config.odometry_rotation_sigma_deg = 0.005;
+  config.odometry_translation_sigma_per_m = 0.0005;
   GpsPoseGraph graph(config, lever);
   graph.SetStartHeight(1.5);
   std::mt19937 rng(5);

@@ -37,8 +37,8 @@ struct GpsFusionConfig {
   int min_alignment_fixes = 10;             // fixes before the yaw is estimated [-]
   double max_alignment_yaw_sigma_deg = 1.0;  // align once the yaw is known this well [deg]
   double odometry_translation_sigma_m = 0.005;     // per revolution [m]
-  double odometry_translation_sigma_per_m = 0.0005;  // plus this per metre of the step [m/m]
-  double odometry_rotation_sigma_deg = 0.005;       // per revolution [deg]
+  double odometry_translation_sigma_per_m = 0.0001;  // plus this per metre of the step [m/m]
+  double odometry_rotation_sigma_deg = 0.001;       // per revolution [deg]
   // Heights of a low-cost receiver near buildings are poor (reflections from the low
   // satellites push the fix up by metres to tens of metres), so by default the fixes
   // constrain the horizontal position only and the height comes from the odometry, placed by
