@@ -31,6 +31,9 @@ find_package(Threads REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS EGL OpenGL)
 find_library(GEOGRAPHICLIB_LIBRARY NAMES GeographicLib REQUIRED)
 find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+# libpcap reads and writes VLP-16 captures (drivers/velodyne); no CMake package of its own.
+find_library(PCAP_LIBRARY NAMES pcap REQUIRED)
+find_path(PCAP_INCLUDE_DIR pcap/pcap.h REQUIRED)
 find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
 # Cairo draws the report's figures: text, anti-aliased lines and fills in one well-kept
 # library, instead of hand-written glyphs. Used by report/ only (no CMake package; pkg-config).
@@ -44,6 +47,12 @@ add_subdirectory(sim)
 add_subdirectory(report)
 add_subdirectory(drivers)
 add_subdirectory(apps)
+
+# libFuzzer targets (fuzz/), clang only; ci/fuzz.sh configures and runs them.
+option(GALIO_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(GALIO_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -5,6 +5,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "apps/decode_velodyne.h"
 #include "drivers/files/atomic_file.h"
 #include "drivers/gnss/gnss_log_reader.h"
 #include "drivers/gnss/utc_clock.h"
@@ -75,6 +76,7 @@ void AddDecodeCommand(CLI::App* app) {
   gnss->add_option("FILE", gnss_options->input, "receiver log, e.g. DATASET/gnss.nmea")->required();
   gnss->add_option("--out", gnss_options->out, "CSV file to write (default: stdout)");
   gnss->callback([gnss_options] { RunDecodeGnss(*gnss_options); });
+  AddDecodeVelodyneCommand(decode);
 }
 
 }  // namespace galio

@@ -11,6 +11,7 @@
 #include "apps/evaluate_command.h"
 #include "apps/run_command.h"
 #include "apps/simulate_command.h"
+#include "apps/stream_command.h"
 #include "estimator/common/params.h"
 
 int main(int argc, char** argv) {
@@ -21,6 +22,7 @@ int main(int argc, char** argv) {
   galio::AddEvaluateCommand(&app);
   galio::AddDecodeCommand(&app);
   galio::AddRunCommand(&app);
+  galio::AddStreamCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -24,6 +24,8 @@ struct SimulateOptions {
   bool no_render = false;
   bool print_config = false;
   int threads = 0;
+  bool device_streams = false;
+  bool pcap = false;
 };
 
 void Run(const SimulateOptions& o) {
@@ -42,6 +44,8 @@ void Run(const SimulateOptions& o) {
   request.kitti = o.kitti;
   request.overwrite = o.overwrite;
   request.render = !o.no_render;
+  request.device_streams = o.device_streams;
+  request.pcap = o.pcap;
   request.threads = o.threads > 0 ? o.threads
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
@@ -86,6 +90,10 @@ void AddSimulateCommand(CLI::App* app) {
   cmd->add_flag("--kitti", options->kitti, "also write a KITTI-odometry export in DIR/kitti");
   cmd->add_flag("--overwrite", options->overwrite, "replace DIR if it exists");
   cmd->add_flag("--no-render", options->no_render, "skip the PNG pictures");
+  cmd->add_flag("--device-streams", options->device_streams,
+                "also write the devices' raw bytes: imu.lpbus (LPMS-ME1 LP-BUS)");
+  cmd->add_flag("--pcap", options->pcap,
+                "also write lidar.pcap: the scans as the VLP-16's UDP data packets");
   cmd->add_flag("--print-config", options->print_config,
                 "print every parameter with its value, unit and range, then exit");
   cmd->callback([options] { Run(*options); });

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "drivers/velodyne/vlp16_pcap_recorder.h"
 #include "estimator/common/params_yaml.h"
 #include "estimator/geodesy/local_enu.h"
 #include "estimator/spline/se3_spline.h"
@@ -18,6 +19,7 @@
 #include "sensor_models/random.h"
 #include "sim/dataset_pictures.h"
 #include "sim/dataset_writer.h"
+#include "sim/device_streams.h"
 #include "sim/ray_caster.h"
 #include "sim/scene.h"
 #include "sim/simulation_lidar.h"
@@ -203,6 +205,7 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
     if (progress) progress(stage, std::min(1.0, std::max(0.0, f)));
   };
 
+  if (request.device_streams) CheckDeviceStreams(config);
   // The writer checks the output folder before any work is done.
   DatasetWriter writer(request.out_dir, request.overwrite, request.kitti);
   const Scene scene = LoadScene(request.scene, request.seed);
@@ -220,7 +223,18 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   // 3. the LiDAR: every firing from the pose at its own time, so motion distortion is real.
   // With one thread these run one after the other; with more the drive has a thread of its
   // own and the LiDAR follows it revolution by revolution.
-  const auto write_scan = [&](int k, const LidarScan& scan) { writer.AddScan(k, scan); };
+  // With request.pcap the scans also go to lidar.pcap as the VLP-16's data packets.
+  std::optional<Vlp16PcapRecorder> pcap;
+  if (request.pcap) {
+    Vlp16EncoderConfig encoder;
+    encoder.rpm = config.lidar.rpm;
+    encoder.start_azimuth_deg = config.lidar.start_azimuth_deg;
+    pcap.emplace(writer.StagedPath("lidar.pcap"), encoder, start_unix);
+  }
+  const auto write_scan = [&](int k, const LidarScan& scan) {
+    writer.AddScan(k, scan);
+    if (pcap) pcap->AddScan(scan);
+  };
   DriveRecord record;
   LidarStageResult scans;
   if (request.threads <= 1) {
@@ -265,6 +279,8 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   const ImuGnssRecord& imu_gnss = record.imu_gnss;
   for (const ImuSample& sample : imu_gnss.imu) writer.AddImu(sample);
   for (const std::string& sentences : imu_gnss.nmea) writer.AddNmea(sentences);
+  YAML::Node device_streams;
+  if (request.device_streams) device_streams = WriteDeviceStreams(config, imu_gnss.imu, writer);
   summary.imu_samples = static_cast<int>(imu_gnss.imu.size());
   summary.gnss_epochs = static_cast<int>(imu_gnss.nmea.size());
   summary.gnss_invalid = imu_gnss.gnss_invalid;
@@ -317,6 +333,7 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   meta["rates_hz"]["reference_ins"] = config.reference.rate_hz;
   meta["extrinsics"]["T_imu_lidar"] = PoseNode(T_imu_lidar);
   meta["extrinsics"]["gnss_lever_arm_m"] = Vec(config.extrinsics.gnss_lever_arm_m);
+  if (request.device_streams) meta["device_streams"] = device_streams;
   meta["counts"]["revolutions"] = summary.revolutions;
   meta["counts"]["points"] = summary.points;
   meta["counts"]["imu_samples"] = summary.imu_samples;
@@ -325,6 +342,7 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   SimConfig copy = config;
   meta["config"] = ParamsToYaml(ParamSet::Of(&copy));
   writer.WriteMeta(meta);
+  if (pcap) pcap->Close();
   writer.Commit();
   summary.wall_total_s = Seconds(t_begin, Clock::now());
   report("done", 1.0);

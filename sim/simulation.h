@@ -18,6 +18,8 @@ struct SimulationRequest {
   bool overwrite = false;
   bool kitti = false;  // also write the KITTI-odometry export
   bool render = true;  // scene_top.png and lidar_scan.png
+  bool pcap = false;    // also lidar.pcap, the scans as VLP-16 data packets
+  bool device_streams = false;  // also imu.lpbus, the devices' raw bytes (sim/device_streams.h)
   // 1: every stage in turn on the calling thread. More: the drive (then the IMU, GNSS and
   // truth files' contents) on a thread of its own, followed revolution by revolution by this
   // many LiDAR workers, while the calling thread writes the scans. The output does not depend

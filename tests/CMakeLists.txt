@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 # PCL is an oracle for a few tests only; its headers stay out of everything else.
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
-set(GALIO_PCL_TESTS pcd_io_test map_io_test)
+set(GALIO_PCL_TESTS pcd_io_test map_io_test vlp16_pcl_oracle_test vlp16_simulate_pcap_test)
 # One test executable per *_test.cc; each test case is registered with CTest.
 file(GLOB GALIO_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc)
 foreach(src ${GALIO_TEST_SOURCES})

@@ -19,6 +19,7 @@ struct GpsPoseGraph::Node {
   double t = 0;
   Eigen::Isometry3d T_odom_imu;
   double x[kPoseSize];  // the estimate: T_enu_imu once aligned
+  double sigma_scale = 1;  // of the odometry step into this node
 };
 
 const char* FixVerdictName(FixVerdict v) {
@@ -40,13 +41,17 @@ GpsPoseGraph::~GpsPoseGraph() = default;
 
 Eigen::Isometry3d GpsPoseGraph::NodePose(size_t i) const { return PoseFromArray(nodes_[i]->x); }
 
-Eigen::Isometry3d GpsPoseGraph::AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu) {
+Eigen::Isometry3d GpsPoseGraph::AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu,
+                                            StepQuality quality) {
   if (!nodes_.empty() && t <= nodes_.back()->t) {
     throw std::invalid_argument("GpsPoseGraph: odometry times must increase");
   }
   auto node = std::make_unique<Node>();
   node->t = t;
   node->T_odom_imu = T_odom_imu;
+  node->sigma_scale = quality == StepQuality::kFailed       ? config_.failed_sigma_scale
+                      : quality == StepQuality::kDegenerate ? config_.degenerate_sigma_scale
+                                                            : 1.0;
   if (nodes_.empty()) {
     PoseToArray(T_odom_imu, node->x);
   } else {
@@ -99,12 +104,25 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   const Eigen::Vector3d var = fix.sigma_m.cwiseAbs2().array() + sigma_pred * sigma_pred;
   const Eigen::Vector3d nu = fix.p_enu - predicted;
   rec.chi2 = (nu.cwiseAbs2().array() / var.array()).head(config_.use_height ? 3 : 2).sum();
-  if (rec.chi2 > config_.gate_chi2 && ++rejections_in_a_row_ < config_.recovery_rejections) {
+  if (recovery_left_ == 0 && rec.chi2 > config_.gate_chi2 &&
+      ++rejections_in_a_row_ < config_.recovery_rejections) {
     rec.verdict = FixVerdict::kRejected;
     ++rejected_;
     return rec.verdict;
   }
+  if (rejections_in_a_row_ >= config_.recovery_rejections) recovery_left_ = config_.recovery_fixes;
+  if (recovery_left_ > 0) {
+    // Recovery: so many fixes disagreeing means the odometry since the last accepted one went
+    // wrong (a lost registration, a map gone astray), so its steps are barely trusted, and
+    // the next fixes are taken without the gate until the trajectory is back on them.
+    for (size_t i = last_accepted_node_ + 1; i < nodes_.size(); ++i) {
+      nodes_[i]->sigma_scale = std::max(nodes_[i]->sigma_scale, config_.recovery_sigma_scale);
+    }
+    if (rec.chi2 <= config_.gate_chi2) recovery_left_ = std::max(0, recovery_left_ - 1);
+    ++recovered_;
+  }
   rejections_in_a_row_ = 0;
+  last_accepted_node_ = a.node;
   rec.verdict = FixVerdict::kAccepted;
   ++accepted_;
   travelled_at_last_fix_m_ = travelled_m_;
@@ -162,6 +180,7 @@ void GpsPoseGraph::TryAlign() {
   for (size_t k : inlier_index) {
     fixes_[k].verdict = FixVerdict::kAccepted;
     ++accepted_;
+    last_accepted_node_ = std::max(last_accepted_node_, attachments_[k].node);
   }
   travelled_at_last_fix_m_ = travelled_m_;
   Optimize(0, config_.final_iterations);
@@ -179,10 +198,11 @@ void GpsPoseGraph::Optimize(size_t first_free, int iterations) {
   const double r_sigma = config_.odometry_rotation_sigma_deg * M_PI / 180.0;
   for (size_t i = first + 1; i < nodes_.size(); ++i) {
     const Eigen::Isometry3d step = nodes_[i - 1]->T_odom_imu.inverse() * nodes_[i]->T_odom_imu;
-    const double t_sigma = config_.odometry_translation_sigma_m +
-                           config_.odometry_translation_sigma_per_m * step.translation().norm();
+    const double k = nodes_[i]->sigma_scale;
+    const double t_sigma = k * (config_.odometry_translation_sigma_m +
+                                config_.odometry_translation_sigma_per_m * step.translation().norm());
     Eigen::Matrix<double, 6, 1> s;
-    s << Eigen::Vector3d::Constant(1.0 / t_sigma), Eigen::Vector3d::Constant(1.0 / r_sigma);
+    s << Eigen::Vector3d::Constant(1.0 / t_sigma), Eigen::Vector3d::Constant(1.0 / (k * r_sigma));
     problem.AddResidualBlock(RelativePoseFactor::Create(step, s.asDiagonal()), nullptr,
                              nodes_[i - 1]->x, nodes_[i]->x);
   }

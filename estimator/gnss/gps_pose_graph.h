@@ -39,6 +39,11 @@ struct GpsFusionConfig {
   double odometry_translation_sigma_m = 0.005;     // per revolution [m]
   double odometry_translation_sigma_per_m = 0.0001;  // plus this per metre of the step [m/m]
   double odometry_rotation_sigma_deg = 0.001;       // per revolution [deg]
+  // A revolution whose registration was rejected is IMU dead reckoning only, one whose
+  // registration was degenerate is partly: their steps get these multiples of the sigmas, so
+  // the fixes can bend the trajectory where the odometry was weak.
+  double degenerate_sigma_scale = 3.0;  // [-]
+  double failed_sigma_scale = 30.0;     // [-]
   // Heights of a low-cost receiver near buildings are poor (reflections from the low
   // satellites push the fix up by metres to tens of metres), so by default the fixes
   // constrain the horizontal position only and the height comes from the odometry, placed by
@@ -52,6 +57,8 @@ struct GpsFusionConfig {
   double prediction_sigma_m = 0.3;       // floor of the predicted antenna's sigma [m]
   double prediction_sigma_per_m = 0.01;  // its growth with travel since the last fix [m/m]
   int recovery_rejections = 20;  // this many rejections in a row: accept again [-]
+  int recovery_fixes = 5;        // then take fixes ungated until this many pass the gate [-]
+  double recovery_sigma_scale = 1000.0;  // odometry sigma multiple since the last good fix [-]
   double loss_scale = 3.0;       // Cauchy loss of a fix, in sigmas [-]
   double horizon_s = 30.0;       // poses re-optimised by each accepted fix [s]
   int max_iterations = 5;        // per accepted fix [-]
@@ -77,6 +84,10 @@ struct GpsFusionConfig {
              "without use_height: each pose keeps the odometry's height within this");
     v.Double("tilt_sigma_deg", &tilt_sigma_deg, "deg", 1e-5, 10,
              "without use_height: each pose keeps the odometry's tilt within this");
+    v.Double("degenerate_sigma_scale", &degenerate_sigma_scale, "", 1, 1e6,
+             "odometry sigma multiple of a revolution with a degenerate registration");
+    v.Double("failed_sigma_scale", &failed_sigma_scale, "", 1, 1e6,
+             "odometry sigma multiple of a revolution whose registration was rejected");
     v.Double("gate_chi2", &gate_chi2, "", 0.1, 1e6,
              "chi-square (2 dof, or 3 with use_height) above which a fix is rejected");
     v.Double("prediction_sigma_m", &prediction_sigma_m, "m", 0, 100,
@@ -85,6 +96,10 @@ struct GpsFusionConfig {
              "growth of the prediction sigma with travel since the last accepted fix");
     v.Int("recovery_rejections", &recovery_rejections, "", 1, 1000000,
           "rejections in a row after which fixes are accepted again");
+    v.Int("recovery_fixes", &recovery_fixes, "", 1, 1000000,
+          "after a recovery, fixes are taken ungated until this many pass the gate again");
+    v.Double("recovery_sigma_scale", &recovery_sigma_scale, "", 1, 1e9,
+             "in a recovery, odometry sigma multiple of the steps since the last accepted fix");
     v.Double("loss_scale", &loss_scale, "", 0.1, 100, "Cauchy loss scale of a fix, in sigmas");
     v.Double("horizon_s", &horizon_s, "s", 0.1, 1e6, "poses re-optimised by each accepted fix");
     v.Int("max_iterations", &max_iterations, "", 1, 1000, "solver iterations per accepted fix");
@@ -109,7 +124,9 @@ class GpsPoseGraph {
 
   // The odometry's pose of a new revolution (times increasing). Returns the pose in ENU once
   // aligned, otherwise in the odometry frame.
-  Eigen::Isometry3d AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu);
+  enum class StepQuality { kTracking, kDegenerate, kFailed };
+  Eigen::Isometry3d AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu,
+                                StepQuality quality = StepQuality::kTracking);
   // A fix with t at or before the last AddOdometry() time (later ones: std::invalid_argument).
   FixVerdict AddFix(const GpsMeasurement& fix);
   // Without use_height: the ENU height of the odometry frame's origin (the first IMU pose),
@@ -129,6 +146,7 @@ class GpsPoseGraph {
   const std::vector<FixRecord>& fixes() const { return fixes_; }
   int accepted() const { return accepted_; }
   int rejected() const { return rejected_; }
+  int recovered() const { return recovered_; }
 
  private:
   struct Node;
@@ -151,6 +169,9 @@ class GpsPoseGraph {
   double travelled_m_ = 0;
   double travelled_at_last_fix_m_ = 0;
   int accepted_ = 0, rejected_ = 0, rejections_in_a_row_ = 0;
+  size_t last_accepted_node_ = 0;
+  int recovery_left_ = 0;  // fixes still to pass the gate before gating resumes
+  int recovered_ = 0;      // fixes taken during recoveries
 };
 
 }  // namespace galio

@@ -1,0 +1,116 @@
+// One run of the full system, revolution by revolution: the LiDAR-inertial estimator, the GPS
+// pose graph, the map builder, and the files a run writes (trajectories, timing.csv,
+// status.csv, gps.csv, origin.yaml, trajectory_wgs84.csv, map.pcd). `galio estimate` feeds it
+// from a dataset folder and `galio live` from the devices; both give the same outputs.
+//
+// Feed in time order: the IMU up to (and one sample past) a revolution's last firing, then the
+// revolution. Fixes may come at any time before the first revolution after them; each waits
+// until a revolution at or after its time has joined the pose graph.
+#pragma once
+
+#include <chrono>
+#include <cstdio>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "drivers/dataset/dataset_reader.h"
+#include "drivers/files/staged_directory.h"
+#include "estimator/common/stamped_pose.h"
+#include "estimator/estimator.h"
+#include "estimator/frontend/voxel_filter.h"
+#include "estimator/geodesy/local_enu.h"
+#include "estimator/gnss/gps_pose_graph.h"
+#include "estimator/mapping/map_builder.h"
+
+namespace galio {
+
+struct PipelineOptions {
+  std::string name = "estimate";  // prefix of the messages on stderr
+  bool quiet = false;             // no message when the GPS aligns
+  bool write_map = true;          // map.pcd (the baselines of `galio run` skip it)
+  bool use_gps = true;
+  // The ENU origin; nullopt: the first fix with a position (a live receiver, a log without
+  // a declared origin).
+  std::optional<DatasetOrigin> origin;
+  // The origin is the start point on the road (a dataset's declared origin): the odometry
+  // frame's ENU height is then the IMU's height above the road at the first revolution.
+  // Otherwise it is start_height_m.
+  bool origin_on_road = false;
+  double start_height_m = 0;  // [m] ENU height of the first IMU pose without origin_on_road
+};
+
+struct PipelineSummary {
+  int revolutions = 0;                // with an estimate
+  double median_ms = 0, p99_ms = 0;   // per revolution
+  int gps_fixes = 0, gps_used = 0, gps_rejected = 0;  // usable fixes given; their verdicts
+  bool gps_aligned = false;
+  size_t final_poses = 0;  // in trajectory.tum
+};
+
+class RunPipeline {
+ public:
+  // Opens timing.csv and status.csv in `run`'s staging folder (committed by the caller).
+  // Throws std::runtime_error when they cannot be written.
+  RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d& T_imu_lidar,
+              const Eigen::Vector3d& gnss_lever_arm_m, const PipelineOptions& options,
+              const StagedDirectory& run);
+  ~RunPipeline();
+  RunPipeline(const RunPipeline&) = delete;
+  RunPipeline& operator=(const RunPipeline&) = delete;
+
+  void AddImu(const ImuSample& sample) { estimator_.AddImu(sample); }
+  // A receiver fix on the run's clock. Fixes without a position or below the quality
+  // thresholds are dropped; the first one with a position sets the origin when none is given.
+  void AddFix(const GnssFix& fix);
+  // One revolution: estimator, pose graph, map; a row in timing.csv and status.csv.
+  std::optional<ScanEstimate> AddScan(const LidarScan& scan);
+  // The final whole-drive optimisation and every output file. Throws std::runtime_error when
+  // the estimator never initialised or a file cannot be written.
+  PipelineSummary Finish();
+
+  // For a live display: the last revolution's estimate and the pose as output (ENU once the
+  // GPS is aligned), and the graph's counts.
+  const std::optional<ScanEstimate>& last_estimate() const { return last_; }
+  const std::optional<Eigen::Isometry3d>& last_pose() const { return last_pose_; }
+  const GpsPoseGraph& graph() const { return graph_; }
+  int gps_fixes() const { return gps_fixes_; }
+  size_t pending_fixes() const { return pending_fixes_.size(); }
+
+ private:
+  void AddToMap(const LidarScan& scan, double t);
+  void WriteRows(const ScanEstimate& e, double gps_ms, double map_ms);
+  void CloseTables();
+  void WriteGpsOutputs(const Trajectory& final_poses) const;
+  void WriteMap(const Trajectory& poses) const;
+
+  EstimatorConfig config_;
+  Eigen::Isometry3d T_imu_lidar_;
+  PipelineOptions options_;
+  const StagedDirectory& run_;
+  Estimator estimator_;
+  GpsPoseGraph graph_;
+  MapBuilder map_builder_;
+  VoxelDownsampler thinning_;
+  std::optional<LocalEnu> enu_;
+  std::optional<DatasetOrigin> origin_;
+  std::deque<GpsMeasurement> pending_fixes_;  // not yet at or before a revolution's time
+  int gps_fixes_ = 0;
+  bool start_height_set_ = false, said_aligned_ = false;
+
+  Trajectory odometry_, online_;
+  std::vector<double> ms_;
+  FILE* timing_ = nullptr;
+  FILE* status_ = nullptr;
+  std::optional<ScanEstimate> last_;
+  std::optional<Eigen::Isometry3d> last_pose_;
+  // Scratch for the map's thinning.
+  std::vector<Eigen::Vector3f> positions_;
+  std::vector<int32_t> chosen_;
+  LidarScan map_input_;
+};
+
+}  // namespace galio
