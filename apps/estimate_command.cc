@@ -97,6 +97,8 @@ void AddEstimateCommand(CLI::App* app) {
                   "process only the first SECONDS of the dataset (default: all)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--overwrite", options->overwrite, "replace RUN if it exists");
+  cmd->add_flag("--no-map", [options](int64_t) { options->write_map = false; },
+                "do not build map.pcd (odometry benchmarks)");
   cmd->add_flag("--print-config", options->print_config,
                 "print every parameter with its value, unit and range, then exit");
   cmd->callback([options] { RunEstimate(*options); });

@@ -26,7 +26,7 @@ for scene in "${scenes[@]}"; do
   fi
   duration=$(awk '/^duration_s:/ {print $2}' "$data/meta.yaml")
   for mode in lidar-inertial lidar-only; do
-    flags=(--no-gps)
+    flags=(--no-gps --no-map)
     [ "$mode" = lidar-only ] && flags+=(--no-imu)
     run="$work/$scene-$seed-$mode"
     /usr/bin/time -v "$galio" estimate "$data" --out "$run" --overwrite "${flags[@]}" \
