@@ -34,8 +34,8 @@ struct LiveClockConfig {
 };
 
 struct LiveDevicesConfig {
-  int gnss_baud = 9600;    // u-blox NMEA default
-  int imu_baud = 115200;   // LPMS-ME1 default
+  int gnss_baud = 9600;        // u-blox NMEA default
+  int imu_baud = 115200;       // LPMS-ME1 default
   bool imu_configure = false;  // set rate and format over LP-BUS at start (a real device)
   int imu_rate_hz = 400;       // with imu_configure
   int lidar_position_port = 8308;

@@ -7,9 +7,12 @@ namespace galio {
 
 const char* LiveSourceName(LiveSource s) {
   switch (s) {
-    case LiveSource::kLidar: return "lidar";
-    case LiveSource::kGnss: return "gnss";
-    case LiveSource::kImu: return "imu";
+    case LiveSource::kLidar:
+      return "lidar";
+    case LiveSource::kGnss:
+      return "gnss";
+    case LiveSource::kImu:
+      return "imu";
   }
   return "?";
 }
@@ -18,7 +21,8 @@ void LiveInbox::PushScan(LidarScan scan) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     queued_.scans.push_back(std::move(scan));
-    ++backlog_[static_cast<int>(LiveSource::kLidar)];  // counted at once, so that a file reader does not run ahead before Take
+    // Counted at once, so that a file reader does not run ahead before the next Take.
+    ++backlog_[static_cast<int>(LiveSource::kLidar)];
   }
   changed_.notify_all();
 }

@@ -22,7 +22,7 @@ const char* LiveSourceName(LiveSource s);
 struct LiveSourceState {
   std::string health;  // the reader's counters, one line
   bool ended = false;
-  std::string why;     // why it ended: end of file, an error naming the device
+  std::string why;  // why it ended: end of file, an error naming the device
 };
 
 // IMU samples and the clock their t is on.
@@ -34,7 +34,7 @@ struct LiveImuBatch {
 struct LiveBatch {
   std::vector<LidarScan> scans;  // t_start, t_end in UTC [unix s]
   std::vector<LiveImuBatch> imu;
-  std::vector<GnssFix> fixes;    // t = utc [unix s]
+  std::vector<GnssFix> fixes;  // t = utc [unix s]
   size_t size() const { return scans.size() + imu.size() + fixes.size(); }
 };
 

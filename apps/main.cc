@@ -9,6 +9,7 @@
 #include "apps/decode_command.h"
 #include "apps/estimate_command.h"
 #include "apps/evaluate_command.h"
+#include "apps/live_command.h"
 #include "apps/run_command.h"
 #include "apps/simulate_command.h"
 #include "apps/stream_command.h"
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   galio::AddDecodeCommand(&app);
   galio::AddRunCommand(&app);
   galio::AddStreamCommand(&app);
+  galio::AddLiveCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

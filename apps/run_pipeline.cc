@@ -42,7 +42,7 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
       estimator_(config, T_imu_lidar),
       graph_(config.gps, gnss_lever_arm_m),
       map_builder_(config.map_output),
-      thinning_(0.5 * config.map_output.scan_voxel_size_m) {
+      thinning_(config.map_output.scan_voxel_size_m) {
   if (options.origin) {
     origin_ = options.origin;
     enu_.emplace(origin_->latitude, origin_->longitude, origin_->altitude);

@@ -42,7 +42,10 @@ class UdpSender {
  public:
   UdpSender(const UdpUrl& url, int position_port) {
     fd_ = socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    if (fd_ < 0) throw std::runtime_error(std::string("cannot open a UDP socket: ") + strerror(errno));
+    if (fd_ < 0)
+      throw std::runtime_error(std::string("cannot open a UDP socket: ") + strerror(errno));
+    const int on = 1;  // the sensor broadcasts; let --lidar name a broadcast address too
+    setsockopt(fd_, SOL_SOCKET, SO_BROADCAST, &on, sizeof(on));
     data_.sin_family = position_.sin_family = AF_INET;
     inet_pton(AF_INET, url.address.c_str(), &data_.sin_addr);
     position_.sin_addr = data_.sin_addr;
@@ -97,11 +100,20 @@ class DeviceSchedule {
  private:
   void Refill(Kind k) {
     switch (k) {
-      case kLidarData: has_[k] = lidar_->Next(&next_[k]); break;
-      case kLidarPosition: has_[k] = gnss_->NextPositionPacket(&next_[k]); break;
-      case kGnss: has_[k] = gnss_->NextEpoch(&next_[k]); break;
-      case kImu: has_[k] = imu_->Next(&next_[k]); break;
-      default: break;
+      case kLidarData:
+        has_[k] = lidar_->Next(&next_[k]);
+        break;
+      case kLidarPosition:
+        has_[k] = gnss_->NextPositionPacket(&next_[k]);
+        break;
+      case kGnss:
+        has_[k] = gnss_->NextEpoch(&next_[k]);
+        break;
+      case kImu:
+        has_[k] = imu_->Next(&next_[k]);
+        break;
+      default:
+        break;
     }
   }
 
@@ -117,7 +129,8 @@ bool SleepUntil(Clock::time_point when, const StopSignal& stop) {
   while (!stop.requested()) {
     const auto now = Clock::now();
     if (now >= when) return true;
-    std::this_thread::sleep_for(std::min<Clock::duration>(when - now, std::chrono::milliseconds(50)));
+    std::this_thread::sleep_for(
+        std::min<Clock::duration>(when - now, std::chrono::milliseconds(50)));
   }
   return false;
 }
@@ -162,7 +175,8 @@ void Run(const StreamOptions& o) {
 
   DeviceSchedule schedule(&lidar, &gnss, &imu);
   DeviceSchedule::Kind kind;
-  if (!schedule.Earliest(&kind)) throw std::runtime_error("'" + o.dataset + "' has nothing to send");
+  if (!schedule.Earliest(&kind))
+    throw std::runtime_error("'" + o.dataset + "' has nothing to send");
   const double t_begin = schedule.Peek(kind).t;
   const Clock::time_point wall_begin = Clock::now();
   double max_late_s = 0, t_last = t_begin;
@@ -173,11 +187,20 @@ void Run(const StreamOptions& o) {
     if (!SleepUntil(due, stop)) break;
     max_late_s = std::max(max_late_s, std::chrono::duration<double>(Clock::now() - due).count());
     switch (kind) {
-      case DeviceSchedule::kLidarData: udp.Send(item.bytes, false); break;
-      case DeviceSchedule::kLidarPosition: udp.Send(item.bytes, true); break;
-      case DeviceSchedule::kGnss: gnss_tty.Write(item.bytes.data(), item.bytes.size()); break;
-      case DeviceSchedule::kImu: imu_tty.Write(item.bytes.data(), item.bytes.size()); break;
-      default: break;
+      case DeviceSchedule::kLidarData:
+        udp.Send(item.bytes, false);
+        break;
+      case DeviceSchedule::kLidarPosition:
+        udp.Send(item.bytes, true);
+        break;
+      case DeviceSchedule::kGnss:
+        gnss_tty.Write(item.bytes.data(), item.bytes.size());
+        break;
+      case DeviceSchedule::kImu:
+        imu_tty.Write(item.bytes.data(), item.bytes.size());
+        break;
+      default:
+        break;
     }
     t_last = item.t;
     schedule.Pop(kind);
@@ -199,7 +222,8 @@ void Run(const StreamOptions& o) {
 void AddStreamCommand(CLI::App* app) {
   auto o = std::make_shared<StreamOptions>();
   CLI::App* cmd = app->add_subcommand(
-      "stream", "Replay a dataset in real time as the devices' byte streams (UDP, pseudo terminals)");
+      "stream",
+      "Replay a dataset in real time as the devices' byte streams (UDP, pseudo terminals)");
   cmd->add_option("dataset", o->dataset, "dataset folder (galio simulate writes them)")->required();
   cmd->add_option("--lidar", o->lidar, "where the VLP-16 data packets go: udp://ADDRESS:PORT")
       ->capture_default_str();
@@ -208,8 +232,9 @@ void AddStreamCommand(CLI::App* app) {
   cmd->add_option("--speed", o->speed, "replay speed, 1 = real time")->capture_default_str();
   cmd->add_flag("--wait", o->wait,
                 "start the drive only once both serial devices are open (a reader is listening)");
-  cmd->add_option("--lead-in", o->lead_in_s, "with --wait: seconds between the readers opening "
-                                             "the devices and the drive's start")
+  cmd->add_option("--lead-in", o->lead_in_s,
+                  "with --wait: seconds between the readers opening "
+                  "the devices and the drive's start")
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();
   cmd->callback([o] { Run(*o); });

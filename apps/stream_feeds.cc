@@ -34,7 +34,8 @@ Vlp16EncoderConfig EncoderFromMeta(const DatasetReader& dataset, double start_un
   Vlp16EncoderConfig c;
   const YAML::Node lidar = MetaNode(dataset, "config", "lidar");
   if (lidar && lidar["rpm"]) c.rpm = lidar["rpm"].as<double>();
-  if (lidar && lidar["start_azimuth_deg"]) c.start_azimuth_deg = lidar["start_azimuth_deg"].as<double>();
+  if (lidar && lidar["start_azimuth_deg"])
+    c.start_azimuth_deg = lidar["start_azimuth_deg"].as<double>();
   c.time_offset_s = std::fmod(start_unix_s, 3600.0);
   return c;
 }
@@ -83,8 +84,8 @@ bool LidarPacketFeed::Next(TimedBytes* out) {
     const LidarScan scan = dataset_.LoadScan(next_scan_++);
     for (const Vlp16EncodedPacket& p : encoder_->Encode(scan)) {
       // Sent once its last firing is done, as the sensor does.
-      pending_.push_back({p.t_s + Vlp16Encoder::PacketDuration_s(),
-                          SerializeVlp16DataPacket(p.packet)});
+      pending_.push_back(
+          {p.t_s + Vlp16Encoder::PacketDuration_s(), SerializeVlp16DataPacket(p.packet)});
     }
   }
   if (pending_.empty()) return false;
@@ -175,7 +176,8 @@ ImuFrameFeed::ImuFrameFeed(const DatasetReader& dataset) {
   try {
     encoder_.emplace(c);
   } catch (const std::invalid_argument& e) {
-    throw std::runtime_error("cannot send '" + dataset.Path("imu.csv") + "' as LP-BUS: " + e.what());
+    throw std::runtime_error("cannot send '" + dataset.Path("imu.csv") +
+                             "' as LP-BUS: " + e.what());
   }
   pending_.push_back({samples_->front().t, encoder_->SessionStart()});
 }

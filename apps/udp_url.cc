@@ -12,7 +12,8 @@ bool IsUdpUrl(const std::string& text) { return text.rfind("udp://", 0) == 0; }
 
 UdpUrl ParseUdpUrl(const std::string& text, const std::string& option) {
   const auto fail = [&] {
-    return ConfigError(option + " '" + text + "': expected udp://ADDRESS:PORT (IPv4, port 1..65535)");
+    return ConfigError(option + " '" + text +
+                       "': expected udp://ADDRESS:PORT (IPv4, port 1..65535)");
   };
   if (!IsUdpUrl(text)) throw fail();
   const std::string rest = text.substr(6);

@@ -19,6 +19,7 @@ packages=(
   libpng-dev             # writing the PNG figures
   libcairo2-dev fonts-dejavu-core  # text, axes and anti-aliased lines of the report figures
   time                   # peak memory in the benchmarks (/usr/bin/time -v)
+  clang                  # libFuzzer targets of the device parsers (ci/fuzz.sh, run by CI)
 )
 
 missing=()

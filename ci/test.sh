@@ -6,3 +6,6 @@ bash ci/install-deps.sh
 bash ci/build.sh
 cd build
 ctest --output-on-failure --timeout 300 -j "${JOBS:-$(nproc)}"
+cd ..
+# Every device parser under libFuzzer for a few seconds (FUZZ_SECONDS each).
+bash ci/fuzz.sh "${FUZZ_SECONDS:-5}"

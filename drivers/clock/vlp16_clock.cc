@@ -24,8 +24,8 @@ void Vlp16Clock::AddDataPacket(uint32_t timestamp_us, double receive_unix_s) {
   const double sent_past_hour = timestamp_us * 1e-6 + kPacketSpan_s;
   // The sensor's clock unwrapped across hours: the value nearest to what the offset so far
   // predicts (the first packet defines the branch).
-  const double sensor_s = free_.valid() ? Nearest(sent_past_hour, receive_unix_s - free_.offset_s())
-                                        : sent_past_hour;
+  const double sensor_s =
+      free_.valid() ? Nearest(sent_past_hour, receive_unix_s - free_.offset_s()) : sent_past_hour;
   free_.Add(sensor_s, receive_unix_s);
   if (locked_) {
     const double utc = Nearest(sent_past_hour, rmc_utc_s_ + (receive_unix_s - rmc_receive_s_));
