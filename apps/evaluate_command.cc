@@ -9,8 +9,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "drivers/files/atomic_file.h"
 #include "drivers/files/tum_io.h"
 #include "estimator/common/params.h"
+#include "report/json_text.h"
 
 namespace galio {
 namespace {
@@ -27,30 +29,6 @@ struct EvaluateOptions {
 };
 
 // --- JSON: just the few shapes the result needs. ---
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char esc[8];
-      std::snprintf(esc, sizeof(esc), "\\u%04x", c);
-      out += esc;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
-}
-
-std::string JsonNumber(double x) {
-  if (!std::isfinite(x)) return "null";
-  char text[32];
-  std::snprintf(text, sizeof(text), "%.10g", x);
-  return text;
-}
-
 std::string JsonArray(const std::vector<double>& values) {
   std::string out = "[";
   for (size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + JsonNumber(values[i]);
@@ -64,24 +42,6 @@ std::string JsonStats(const ErrorStats& s) {
     << ", \"sd\": " << JsonNumber(s.sd) << ", \"rmse\": " << JsonNumber(s.rmse)
     << ", \"median\": " << JsonNumber(s.median) << "}";
   return o.str();
-}
-
-// Writes beside the target and renames, so a reader never sees half a file.
-void WriteFileAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write '" + path + "'");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write '" + path + "'");
-  }
 }
 
 // --- The readable report. ---
@@ -148,8 +108,8 @@ void Run(const EvaluateOptions& o) {
   std::printf("evaluate %s against %s\n", o.estimate_path.c_str(), o.truth_path.c_str());
   PrintReport(result);
   if (!o.json_path.empty()) {
-    WriteFileAtomically(o.json_path,
-                        EvaluationJson(result, o.truth_path, o.estimate_path, o.max_gap_s));
+    const std::string json = EvaluationJson(result, o.truth_path, o.estimate_path, o.max_gap_s);
+    WriteFileAtomically(o.json_path, [&](std::ostream& out) { out << json; });
     std::printf("\nwrote %s\n", o.json_path.c_str());
   }
 }
