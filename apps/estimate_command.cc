@@ -29,7 +29,7 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   if (o.out_dir.empty()) throw ConfigError("--out RUN is required");
   const DatasetReader dataset(o.dataset);
   std::optional<GpsInput> gps;
-  if (!o.no_gps) gps = ReadGpsInput(dataset, config.gps.noise);
+  if (!o.no_gps) gps = ReadGpsInput(dataset);
   StagedDirectory run(o.out_dir, o.overwrite);
   PipelineOptions po;
   po.quiet = o.quiet;

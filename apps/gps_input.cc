@@ -5,12 +5,11 @@
 #include <stdexcept>
 
 #include "drivers/gnss/gnss_log_reader.h"
-#include "estimator/geodesy/local_enu.h"
 #include "sensor_models/gnss/utc_time.h"
 
 namespace galio {
 
-GpsInput ReadGpsInput(const DatasetReader& dataset, const GpsNoiseConfig& noise) {
+GpsInput ReadGpsInput(const DatasetReader& dataset) {
   const std::string path = dataset.Path("gnss.nmea");
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error("'" + path + "' is missing: the dataset has no GPS (use --no-gps)");
@@ -30,10 +29,6 @@ GpsInput ReadGpsInput(const DatasetReader& dataset, const GpsNoiseConfig& noise)
   } else {
     const GnssFix& f = in.fixes.front();
     in.origin = {f.latitude, f.longitude, f.altitude_msl + f.geoid_separation};
-  }
-  const LocalEnu enu(in.origin.latitude, in.origin.longitude, in.origin.altitude);
-  for (const GnssFix& f : in.fixes) {
-    if (auto m = ToMeasurement(f, enu, noise)) in.measurements.push_back(*m);
   }
   return in;
 }

@@ -1,6 +1,5 @@
-// GPS input of a run: a dataset's gnss.nmea read back into fixes on the dataset clock, the
-// ENU origin (the dataset's declared one, else the first valid fix), and the fixes as ENU
-// measurements.
+// GPS input of a run: a dataset's gnss.nmea read back into fixes on the dataset clock, and the
+// ENU origin (the dataset's declared one, else the first valid fix).
 #pragma once
 
 #include <optional>
@@ -10,7 +9,6 @@
 #include "drivers/dataset/dataset_reader.h"
 #include "estimator/common/sensor_data.h"
 #include "estimator/frontend/feature_extraction.h"
-#include "estimator/gnss/gps_measurement.h"
 
 namespace galio {
 
@@ -18,11 +16,10 @@ struct GpsInput {
   std::vector<GnssFix> fixes;               // every epoch with a position
   DatasetOrigin origin;                      // the ENU origin
   bool origin_from_dataset = false;          // false: the first valid fix
-  std::vector<GpsMeasurement> measurements;  // usable fixes in ENU, time order
 };
 
 // Throws std::runtime_error naming the file when it is missing or holds no fix.
-GpsInput ReadGpsInput(const DatasetReader& dataset, const GpsNoiseConfig& noise);
+GpsInput ReadGpsInput(const DatasetReader& dataset);
 
 // The IMU's height above the road from one revolution's fitted ground plane [m]; nullopt
 // when no plane was found. With the ENU origin at the start point on the road, this is the

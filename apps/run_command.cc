@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/estimate_command.h"
+#include "apps/gps_input.h"
 #include "apps/run_config.h"
 #include "apps/run_dataset.h"
 #include "apps/run_evaluation.h"
@@ -18,11 +19,9 @@
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/staged_directory.h"
 #include "drivers/files/tum_io.h"
-#include "drivers/gnss/gnss_log_reader.h"
 #include "estimator/evaluation/reference_frames.h"
 #include "estimator/geodesy/local_enu.h"
 #include "report/report_writer.h"
-#include "sensor_models/gnss/utc_time.h"
 
 namespace galio {
 namespace {
@@ -69,23 +68,17 @@ double PeakMemoryMb() {
 
 // The raw fixes on the dataset clock within the processed span, as antenna positions in ENU.
 Trajectory RawGpsInEnu(const DatasetReader& dataset, double end_t) {
-  const DatasetInfo& info = dataset.info();
-  if (!info.origin) {
+  const GpsInput in = ReadGpsInput(dataset);
+  if (!in.origin_from_dataset) {
     throw std::runtime_error(
         "'" + dataset.Path("meta.yaml") +
         "' declares no origin: the raw GPS fixes cannot be put in its ENU frame");
   }
-  if (info.start_time_utc.empty()) {
-    throw std::runtime_error("'" + dataset.Path("meta.yaml") + "' has no start_time_utc");
-  }
-  std::vector<GnssFix> fixes =
-      ReadGnssLog(dataset.Path("gnss.nmea"), ParseIso8601Utc(info.start_time_utc));
   std::vector<GnssFix> kept;
-  for (const GnssFix& f : fixes) {
+  for (const GnssFix& f : in.fixes) {
     if (f.t <= end_t) kept.push_back(f);
   }
-  const LocalEnu enu(info.origin->latitude, info.origin->longitude, info.origin->altitude);
-  return FixesInEnu(kept, enu);
+  return FixesInEnu(kept, LocalEnu(in.origin.latitude, in.origin.longitude, in.origin.altitude));
 }
 
 void PrintTable(const std::string& title, const std::vector<const MethodEvaluation*>& rows,

@@ -64,11 +64,15 @@ Eigen::Isometry3d GpsPoseGraph::AddOdometry(double t, const Eigen::Isometry3d& T
   return NodePose(nodes_.size() - 1);
 }
 
-GpsPoseGraph::Attachment GpsPoseGraph::Attach(double t) const {
+size_t GpsPoseGraph::FirstNodeAtOrAfter(double t) const {
   const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), t,
                                    [](const std::unique_ptr<Node>& n, double v) { return n->t < v; });
+  return static_cast<size_t>(it - nodes_.begin());
+}
+
+GpsPoseGraph::Attachment GpsPoseGraph::Attach(double t) const {
   Attachment a;
-  a.node = static_cast<size_t>(it - nodes_.begin());
+  a.node = FirstNodeAtOrAfter(t);
   const Node& n = *nodes_[a.node];
   Eigen::Isometry3d T_odom_fix = n.T_odom_imu;
   if (a.node > 0 && n.t > t) {
@@ -127,9 +131,7 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   ++accepted_;
   travelled_at_last_fix_m_ = travelled_m_;
   const double t_from = nodes_.back()->t - config_.horizon_s;
-  const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), t_from,
-                                   [](const std::unique_ptr<Node>& n, double v) { return n->t < v; });
-  Optimize(static_cast<size_t>(it - nodes_.begin()), config_.max_iterations);
+  Optimize(FirstNodeAtOrAfter(t_from), config_.max_iterations);
   return rec.verdict;
 }
 

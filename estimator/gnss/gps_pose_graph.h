@@ -154,6 +154,7 @@ class GpsPoseGraph {
     size_t node = 0;
     Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  // antenna in the node's IMU frame
   };
+  size_t FirstNodeAtOrAfter(double t) const;  // nodes_.size() when none
   Attachment Attach(double t) const;
   void TryAlign();
   void Optimize(size_t first_free, int iterations);

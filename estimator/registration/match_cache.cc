@@ -26,16 +26,16 @@ int MatchCache::Update(const CorrespondenceFinder& finder, const Eigen::Isometry
     const int p = c == FeatureClass::kEdge ? -1 : c == FeatureClass::kSurface ? 0 : 1;
     std::vector<Eigen::Vector3d>& matched_at = p < 0 ? edge_matched_at_ : plane_matched_at_[p];
     // The features to search, and where they are now.
-    todo_.clear();
+    pending_.clear();
     world_.clear();
     for (size_t i = 0; i < points.size(); ++i) {
       const Eigen::Vector3d q = T_world_imu * points[i];
       if (!first_ && (q - matched_at[i]).squaredNorm() <= reuse_sq) continue;
-      todo_.push_back(i);
+      pending_.push_back(i);
       world_.push_back(q);
     }
-    for (size_t j = 0; j < todo_.size(); ++j) {
-      const size_t i = todo_[j];
+    for (size_t j = 0; j < pending_.size(); ++j) {
+      const size_t i = pending_[j];
       if (p < 0) {
         edges_[i] = finder.MatchEdge(points[i], T_world_imu, map);
       } else {
@@ -43,7 +43,7 @@ int MatchCache::Update(const CorrespondenceFinder& finder, const Eigen::Isometry
       }
       matched_at[i] = world_[j];
     }
-    matched += static_cast<int>(todo_.size());
+    matched += static_cast<int>(pending_.size());
   }
   first_ = false;
   return matched;
