@@ -52,7 +52,7 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
   status_ = OpenOrThrow(run.Path("status.csv"));
   std::fprintf(status_, "t,status,edges,surfaces,ground,correspondences,frontend_ms,"
                         "registration_ms,window_ms,gps_ms,map_ms,gps_aligned,bgx,bgy,bgz,bax,bay,"
-                        "baz\n");
+                        "baz,relevel_deg\n");
 }
 
 RunPipeline::~RunPipeline() {
@@ -148,10 +148,10 @@ void RunPipeline::WriteRows(const ScanEstimate& e, double gps_ms, double map_ms)
   const Eigen::Vector3d& bg = e.state.gyro_bias;
   const Eigen::Vector3d& ba = e.state.accel_bias;
   std::fprintf(status_,
-               "%.6f,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f\n",
+               "%.6f,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.3f\n",
                e.t, EstimatorStatusName(e.status), e.edges, e.surfaces, e.ground,
                e.correspondences, e.frontend_ms, e.registration_ms, e.window_ms, gps_ms, map_ms,
-               graph_.aligned() ? 1 : 0, bg.x(), bg.y(), bg.z(), ba.x(), ba.y(), ba.z());
+               graph_.aligned() ? 1 : 0, bg.x(), bg.y(), bg.z(), ba.x(), ba.y(), ba.z(), e.relevelled_deg);
 }
 
 void RunPipeline::CloseTables() {

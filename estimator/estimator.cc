@@ -11,6 +11,22 @@
 namespace galio {
 namespace {
 
+// The mean gyro reading within 10 ms of t (a few samples, to average the white noise down
+// for the lateral-velocity constraint); nullopt when there is none.
+std::optional<Eigen::Vector3d> GyroAround(const std::vector<ImuSample>& imu, double t) {
+  constexpr double kHalfWindow = 0.01;  // [s]
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  int n = 0;
+  for (auto it = imu.rbegin(); it != imu.rend() && it->t >= t - kHalfWindow; ++it) {
+    if (it->t <= t + kHalfWindow) {
+      sum += it->gyro;
+      ++n;
+    }
+  }
+  if (n == 0) return std::nullopt;
+  return sum / n;
+}
+
 using Clock = std::chrono::steady_clock;
 double Ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
@@ -51,8 +67,7 @@ Estimator::Estimator(const EstimatorConfig& config, const Eigen::Isometry3d& T_i
       registration_(config.registration),
       propagator_(config.imu),
       map_(config.map),
-      window_(config.window, config.imu),
-      gravity_(config.gravity, config.imu.gravity_mps2) {}
+      window_(config.window, config.imu) {}
 
 void Estimator::AddImu(const ImuSample& sample) {
   if (!imu_.empty() && sample.t <= imu_.back().t) return;  // duplicates or reordering
@@ -128,13 +143,11 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
-    const PreintegratedImu imu_copy = imu;
     window_.Add(predicted, std::move(imu),
                 accepted ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
-                information);
+                information, GyroAround(imu_, scan.t_end));
     window_.Optimize();
     next = window_.newest();
-    gravity_.Add(state_, next, imu_copy);
   } else {
     if (reg.success) next.T_world_imu = reg.T_world_imu;
     next.v_world = (next.T_world_imu.translation() - state_.T_world_imu.translation()) /
@@ -152,9 +165,12 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   previous_state_ = state_;
   state_ = next;
   if (fuse) {
-    if (const std::optional<GravityEstimate> g = gravity_.MaybeSolve(state_.t); g && g->apply) {
-      out.frame_change = ReLevel(*g);
-      out.relevelled_deg = g->tilt_rad * 180.0 / M_PI;
+    const double tilt_deg = window_.tilt().norm() * 180.0 / M_PI;
+    if (tilt_deg > config_.relevel.min_tilt_deg &&
+        state_.t - last_relevel_t_ >= config_.relevel.min_interval_s) {
+      out.frame_change = ReLevel();
+      out.relevelled_deg = tilt_deg;
+      last_relevel_t_ = state_.t;
     }
   }
   const auto t_window = Clock::now();
@@ -337,19 +353,20 @@ void Estimator::DeskewFeatures(const ScanFeatures& features, const ScanMotion& m
   }
 }
 
-Eigen::Isometry3d Estimator::ReLevel(const GravityEstimate& g) {
+Eigen::Isometry3d Estimator::ReLevel() {
+  const Eigen::Vector2d tilt = window_.tilt();
+  const Eigen::Matrix3d R_fix = ReLevelRotation(tilt);
   const Eigen::Vector3d pivot = state_.T_world_imu.translation();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  T.linear() = g.R_fix;
-  T.translation() = pivot - g.R_fix * pivot;
+  T.linear() = R_fix;
+  T.translation() = pivot - R_fix * pivot;
   map_.Transform(T);
-  window_.Transform(T, g.accel_bias);
+  window_.Transform(T, -tilt);
   state_ = window_.newest();
   if (previous_state_) {
     previous_state_->T_world_imu = T * previous_state_->T_world_imu;
-    previous_state_->v_world = g.R_fix * previous_state_->v_world;
+    previous_state_->v_world = R_fix * previous_state_->v_world;
   }
-  gravity_.Rotate(g.R_fix);
   return T;
 }
 

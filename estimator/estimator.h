@@ -19,7 +19,6 @@
 #include "estimator/frontend/scan_features.h"
 #include "estimator/imu/imu_propagator.h"
 #include "estimator/imu/nav_state.h"
-#include "estimator/initialization/gravity_refinement.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/registration/scan_to_map.h"
 #include "estimator/window/sliding_window.h"
@@ -68,9 +67,9 @@ class Estimator {
                       FeatureCloud* for_registration, FeatureCloud* for_map) const;
   void UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu);
   void TrimImu();
-  // Turns the whole estimate (map, window, states) by R_fix about the current position, so
-  // that the refined gravity points down the frame's -z again.
-  Eigen::Isometry3d ReLevel(const GravityEstimate& g);
+  // Turns the whole estimate (map, window, states) about the current position so that the
+  // window's gravity points down the frame's -z again (relevel.h).
+  Eigen::Isometry3d ReLevel();
   // Moving start: gravity from the LiDAR-only revolutions and the IMU, frame and map corrected.
   NavState FinishBootstrap();
 
@@ -88,14 +87,14 @@ class Estimator {
   ImuPropagator propagator_;
   VoxelMap map_;
   SlidingWindow window_;
-  GravityRefinement gravity_;
   std::vector<ImuSample> imu_;  // recent samples, sorted by time
   bool initialized_ = false;
   NavState state_;
   std::optional<ScanMotion> last_motion_;  // the de-skew motion of the last revolution
   std::optional<NavState> previous_state_;  // the state one scan earlier (velocity, CV model)
   int bootstrap_scans_ = 0;
-  double last_accepted_t_ = 0;  // [s] the last registration the gate let through  // moving start: LiDAR-only revolutions left before the IMU joins
+  double last_accepted_t_ = 0;  // [s] the last registration the gate let through
+  double last_relevel_t_ = 0;   // [s]
 };
 
 }  // namespace galio

@@ -9,7 +9,7 @@
 #include "estimator/gnss/gps_pose_graph.h"
 #include "estimator/imu/imu_noise.h"
 #include "estimator/initialization/gravity_alignment.h"
-#include "estimator/initialization/gravity_refinement.h"
+#include "estimator/initialization/relevel.h"
 #include "estimator/mapping/map_builder.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/registration/scan_to_map.h"
@@ -36,7 +36,7 @@ struct EstimatorConfig {
   double gate_growth_deg_per_s = 0.5;  // [deg/s]
   ImuNoiseConfig imu;
   InitializationConfig init;
-  GravityRefinementConfig gravity;
+  ReLevelConfig relevel;
   FeatureExtractionConfig features;
   DeskewConfig deskew;
   ScanToMapConfig registration;
@@ -70,7 +70,7 @@ struct EstimatorConfig {
            "register the denser less-flat surface set instead of the flattest points");
     v.Group("imu", &imu);
     v.Group("init", &init);
-    v.Group("gravity", &gravity);
+    v.Group("relevel", &relevel);
     v.Group("features", &features);
     v.Group("deskew", &deskew);
     v.Group("registration", &registration);

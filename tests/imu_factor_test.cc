@@ -14,6 +14,7 @@
 #include "estimator/geometry/so3.h"
 #include "estimator/spline/se3_spline.h"
 #include "sensor_models/imu_model.h"
+#include "tests/spline_imu.h"
 
 namespace galio {
 namespace {
@@ -34,23 +35,6 @@ Se3Spline MakeSpline() {
     s.Push(T);
   }
   return s;
-}
-
-// 400 Hz readings over [t0, t1] with constant biases added to the exact rate and force.
-std::vector<ImuSample> Synthesize(const Se3Spline& s, double t0, double t1,
-                                  const Eigen::Vector3d& g, const Eigen::Vector3d& bg,
-                                  const Eigen::Vector3d& ba) {
-  std::vector<ImuSample> out;
-  for (int k = 0; t0 + k / 400.0 <= t1 + 1e-12; ++k) {
-    const double t = t0 + k / 400.0;
-    const Se3Spline::Kinematics kin = s.Evaluate(t);
-    ImuSample m;
-    m.t = t;
-    m.gyro = kin.omega_body + bg;
-    m.accel = kin.T_world_body.rotation().transpose() * (kin.a_world - g) + ba;
-    out.push_back(m);
-  }
-  return out;
 }
 
 NavState TruthState(const Se3Spline& s, double t, const Eigen::Vector3d& bg,
@@ -87,7 +71,7 @@ class ImuFactorTest : public ::testing::Test {
       : spline_(MakeSpline()),
         bg_(0.004, -0.006, 0.003),
         ba_(0.08, -0.05, 0.12),
-        samples_(Synthesize(spline_, 0.9, 3.1, noise_.GravityWorld(), bg_, ba_)) {}
+        samples_(test::SynthesizeImu(spline_, 0.9, 3.1, noise_.GravityWorld(), bg_, ba_)) {}
 
   // Preintegrated about biases a little off the truth, so the bias correction is exercised.
   PreintegratedImu Preintegrate(double t_i, double t_j) const {

@@ -70,6 +70,13 @@ Eigen::Matrix<double, 15, 15> ImuPreintegrationFactor::sqrt_information() const 
 
 bool ImuPreintegrationFactor::Evaluate(double const* const* parameters, double* residuals,
                                        double** jacobians) const {
+  return EvaluateWithGravity(parameters, g_world_, residuals, jacobians, nullptr);
+}
+
+bool ImuPreintegrationFactor::EvaluateWithGravity(double const* const* parameters,
+                                                  const Eigen::Vector3d& g_world,
+                                                  double* residuals, double** jacobians,
+                                                  double* J_g) const {
   using Eigen::Matrix3d;
   using Eigen::Vector3d;
   const PreintegratedImu& pre = preintegrated_;
@@ -95,8 +102,8 @@ bool ImuPreintegrationFactor::Evaluate(double const* const* parameters, double* 
   const Vector3d dp_c = pre.delta_p() + pre.dp_dbg() * dbg + pre.dp_dba() * dba;
 
   const Matrix3d Rt_i = R_i.transpose();
-  const Vector3d v_rel = v_j - v_i - g_world_ * dt;
-  const Vector3d p_rel = p_j - p_i - v_i * dt - 0.5 * g_world_ * dt * dt;
+  const Vector3d v_rel = v_j - v_i - g_world * dt;
+  const Vector3d p_rel = p_j - p_i - v_i * dt - 0.5 * g_world * dt * dt;
   const Vector3d v_rel_i = Rt_i * v_rel;
   const Vector3d p_rel_i = Rt_i * p_rel;
 
@@ -108,9 +115,14 @@ bool ImuPreintegrationFactor::Evaluate(double const* const* parameters, double* 
   res.segment<3>(9) = sqrt_information_bg_ * (bg_j - bg_i);
   res.segment<3>(12) = sqrt_information_ba_ * (ba_j - ba_i);
 
+  const Matrix9d& S = sqrt_information_deltas_;
+  if (J_g != nullptr) {  // d r_v / dg = -R_i^T dt, d r_p / dg = -R_i^T dt^2 / 2
+    Eigen::Map<Eigen::Matrix<double, 15, 3, Eigen::RowMajor>> J(J_g);
+    J.setZero();
+    J.topRows<9>() = -S.middleCols<3>(3) * Rt_i * dt - S.middleCols<3>(6) * Rt_i * (0.5 * dt * dt);
+  }
   if (jacobians == nullptr) return true;
   const Matrix3d Jr_inv = RightJacobianInvSO3(r_R);
-  const Matrix9d& S = sqrt_information_deltas_;
   const double s_bg = sqrt_information_bg_, s_ba = sqrt_information_ba_;
 
   if (jacobians[0] != nullptr) {  // pose_i

@@ -51,6 +51,10 @@ class ImuPreintegrationFactor : public ceres::SizedCostFunction<15, 7, 9, 7, 9> 
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
+  // The same with gravity g_world in place of the config's (the window's estimate of it);
+  // J_g, when given, receives d residual / d g (15x3, row-major).
+  bool EvaluateWithGravity(double const* const* parameters, const Eigen::Vector3d& g_world,
+                           double* residuals, double** jacobians, double* J_g) const;
 
   const PreintegratedImu& preintegrated() const { return preintegrated_; }
   // The 15x15 S of the whitening, S^T S = FullCovariance()^-1.

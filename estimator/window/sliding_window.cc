@@ -1,17 +1,25 @@
 #include "estimator/window/sliding_window.h"
 
-#include <cmath>
-
 #include <ceres/ceres.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
+#include "estimator/factors/imu_gravity_factor.h"
 #include "estimator/factors/imu_preintegration_factor.h"
+#include "estimator/factors/lateral_velocity_factor.h"
 #include "estimator/factors/pose_manifold.h"
 #include "estimator/factors/pose_prior_factor.h"
 #include "estimator/factors/speed_bias_prior_factor.h"
+#include "estimator/window/marginalization.h"
 
 namespace galio {
+namespace {
+
+// The LiDAR pose factor's robust loss, in the window and when it is marginalised.
+constexpr double kLidarHuberScale = 3.0;
+
+}  // namespace
 
 struct SlidingWindow::State {
   double t = 0;
@@ -20,6 +28,7 @@ struct SlidingWindow::State {
   std::optional<PreintegratedImu> imu;  // from the previous state
   std::optional<Eigen::Isometry3d> lidar_pose;
   Eigen::Matrix<double, 6, 6> lidar_sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
+  std::optional<Eigen::Vector3d> gyro;  // [rad/s] at t, for the lateral-velocity constraint
 };
 
 SlidingWindow::SlidingWindow(const WindowConfig& config, const ImuNoiseConfig& noise)
@@ -47,18 +56,81 @@ Eigen::Matrix<double, 6, 6> SlidingWindow::LidarSqrtInformation(
 
 void SlidingWindow::Add(const NavState& initial, std::optional<PreintegratedImu> imu,
                         const std::optional<Eigen::Isometry3d>& lidar_pose,
-                        const Eigen::Matrix<double, 6, 6>& information) {
+                        const Eigen::Matrix<double, 6, 6>& information,
+                        const std::optional<Eigen::Vector3d>& gyro) {
   auto s = std::make_unique<State>();
+  if (config_.lateral_velocity_sigma_mps > 0) s->gyro = gyro;
   s->t = initial.t;
   NavStateToBlocks(initial, s->pose, s->speed_bias);
   s->imu = std::move(imu);
   s->lidar_pose = lidar_pose;
   if (lidar_pose) s->lidar_sqrt_info = LidarSqrtInformation(information);
+  if (states_.empty() && config_.marginalize) prior_ = FirstPrior(*s);
   states_.push_back(std::move(s));
   while (states_.size() > static_cast<size_t>(config_.size)) {
+    // Without a usable Schur complement the next state simply starts from no prior on its
+    // own; its IMU link to the dropped state goes either way.
+    if (config_.marginalize && !MarginalizeOldest()) prior_.reset();
     states_.pop_front();
-    states_.front()->imu.reset();  // its predecessor left: the oldest state is the anchor
+    states_.front()->imu.reset();  // its predecessor left
   }
+}
+
+LinearPrior SlidingWindow::FirstPrior(const State& s) const {
+  LinearPrior prior;
+  std::copy(s.pose, s.pose + 7, prior.pose_lin);
+  std::copy(s.speed_bias, s.speed_bias + 9, prior.speed_bias_lin);
+  std::copy(tilt_, tilt_ + 2, prior.tilt_lin);
+  VectorPd sigma;
+  sigma << Eigen::Vector3d::Constant(config_.prior_position_sigma_m),
+      Eigen::Vector3d::Constant(config_.prior_rotation_sigma_deg * M_PI / 180.0),
+      Eigen::Vector3d::Constant(config_.prior_velocity_sigma_mps),
+      Eigen::Vector3d::Constant(config_.prior_gyro_bias_sigma),
+      Eigen::Vector3d::Constant(config_.prior_accel_bias_sigma),
+      Eigen::Vector2d::Constant(config_.prior_tilt_sigma_deg * M_PI / 180.0);
+  prior.J = sigma.cwiseInverse().asDiagonal();
+  return prior;
+}
+
+bool SlidingWindow::MarginalizeOldest() {
+  State& drop = *states_[0];
+  State& keep = *states_[1];
+  if (!keep.imu) return false;  // nothing would tie the kept state to what the dropped one knew
+  Marginalizer m;
+  using Slot = Marginalizer::Slot;
+  if (prior_) {
+    const MarginalPriorFactor f(*prior_);
+    if (!m.Add(f, nullptr,
+               {{drop.pose, Slot::kDropPose},
+                {drop.speed_bias, Slot::kDropSpeedBias},
+                {tilt_, Slot::kTilt}})) {
+      return false;
+    }
+  }
+  if (drop.lidar_pose) {
+    const PosePriorFactor f(*drop.lidar_pose, drop.lidar_sqrt_info);
+    const ceres::HuberLoss loss(kLidarHuberScale);
+    if (!m.Add(f, &loss, {{drop.pose, Slot::kDropPose}})) return false;
+  }
+  if (drop.gyro) {
+    const LateralVelocityFactor f(config_.rear_axle_in_imu_m, *drop.gyro,
+                                  config_.lateral_velocity_sigma_mps);
+    if (!m.Add(f, nullptr,
+               {{drop.pose, Slot::kDropPose}, {drop.speed_bias, Slot::kDropSpeedBias}})) {
+      return false;
+    }
+  }
+  const ImuGravityFactor imu(*keep.imu);
+  if (!m.Add(imu, nullptr,
+             {{drop.pose, Slot::kDropPose},
+              {drop.speed_bias, Slot::kDropSpeedBias},
+              {keep.pose, Slot::kKeepPose},
+              {keep.speed_bias, Slot::kKeepSpeedBias},
+              {tilt_, Slot::kTilt}})) {
+    return false;
+  }
+  prior_ = m.Marginalize(keep.pose, keep.speed_bias, tilt_);
+  return true;
 }
 
 bool SlidingWindow::Optimize() {
@@ -83,8 +155,17 @@ bool SlidingWindow::Optimize() {
     problem.AddParameterBlock(s->pose, kPoseSize, &manifold);
     problem.AddParameterBlock(s->speed_bias, 9);
   }
-  problem.SetParameterBlockConstant(states_.front()->pose);
-  {
+  problem.AddParameterBlock(tilt_, kTiltSize);
+  if (!config_.marginalize || !config_.estimate_gravity) problem.SetParameterBlockConstant(tilt_);
+  if (config_.marginalize) {
+    if (prior_) {
+      problem.AddResidualBlock(MarginalPriorFactor::Create(*prior_), nullptr, states_.front()->pose,
+                               states_.front()->speed_bias, tilt_);
+    } else {
+      problem.SetParameterBlockConstant(states_.front()->pose);
+    }
+  } else {
+    problem.SetParameterBlockConstant(states_.front()->pose);
     SpeedBiasPriorFactor::Vector9d mean, sigma;
     mean = Eigen::Map<const SpeedBiasPriorFactor::Vector9d>(states_.front()->speed_bias);
     sigma << Eigen::Vector3d::Constant(config_.prior_velocity_sigma_mps),
@@ -95,18 +176,25 @@ bool SlidingWindow::Optimize() {
   }
   for (size_t i = 0; i < states_.size(); ++i) {
     State& s = *states_[i];
-    if (s.lidar_pose && i > 0) {
+    // Unmarginalised, the oldest pose is fixed and its registration says nothing.
+    if (s.lidar_pose && (i > 0 || config_.marginalize)) {
       problem.AddResidualBlock(PosePriorFactor::Create(*s.lidar_pose, s.lidar_sqrt_info),
-                               new ceres::HuberLoss(3.0), s.pose);
+                               new ceres::HuberLoss(kLidarHuberScale), s.pose);
+    }
+    if (s.gyro && (i > 0 || config_.marginalize)) {
+      problem.AddResidualBlock(LateralVelocityFactor::Create(config_.rear_axle_in_imu_m, *s.gyro,
+                                                             config_.lateral_velocity_sigma_mps),
+                               nullptr, s.pose, s.speed_bias);
     }
     if (s.imu && i > 0) {
       State& prev = *states_[i - 1];
-      problem.AddResidualBlock(ImuPreintegrationFactor::Create(*s.imu), nullptr, prev.pose,
-                               prev.speed_bias, s.pose, s.speed_bias);
+      problem.AddResidualBlock(ImuGravityFactor::Create(*s.imu), nullptr, prev.pose,
+                               prev.speed_bias, s.pose, s.speed_bias, tilt_);
     }
   }
   // Keep a copy so a failed solve changes nothing.
   std::vector<std::array<double, 16>> backup;
+  const double tilt_backup[2] = {tilt_[0], tilt_[1]};
   for (auto& s : states_) {
     std::array<double, 16> b;
     std::copy(s->pose, s->pose + 7, b.begin());
@@ -125,18 +213,24 @@ bool SlidingWindow::Optimize() {
       std::copy(backup[i].begin(), backup[i].begin() + 7, states_[i]->pose);
       std::copy(backup[i].begin() + 7, backup[i].end(), states_[i]->speed_bias);
     }
+    std::copy(tilt_backup, tilt_backup + 2, tilt_);
     return false;
   }
   return true;
 }
 
-void SlidingWindow::Transform(const Eigen::Isometry3d& T,
-                              const std::optional<Eigen::Vector3d>& accel_bias) {
+Eigen::Vector3d SlidingWindow::gravity() const {
+  return GravityFromTilt(tilt_, noise_.gravity_mps2);
+}
+
+void SlidingWindow::Transform(const Eigen::Isometry3d& T, const Eigen::Vector2d& tilt_change) {
+  if (prior_) prior_->Transform(T, tilt_change);
+  tilt_[0] += tilt_change.x();
+  tilt_[1] += tilt_change.y();
   for (auto& s : states_) {
     NavState n = NavStateFromBlocks(s->t, s->pose, s->speed_bias);
     n.T_world_imu = T * n.T_world_imu;
     n.v_world = T.linear() * n.v_world;
-    if (accel_bias) n.accel_bias = *accel_bias;
     NavStateToBlocks(n, s->pose, s->speed_bias);
     if (s->lidar_pose) {
       // The registration's information is in [dp world, dtheta body]: the world part turns.

@@ -2,18 +2,22 @@
 // over IMU preintegration factors between consecutive states and the LiDAR registration of
 // each scan (a pose constraint weighted by the registration's own information), so that where
 // the LiDAR constrains a direction poorly (open harbor, a truck filling the view) the IMU
-// carries it. What leaves the window is kept as a prior on the new oldest state: its pose is
-// held fixed, its velocity and biases get a Gaussian prior at their last estimate (so the
-// biases keep being estimated as the window slides).
+// carries it. What leaves the window is marginalised (Schur complement, marginalization.h) into
+// a prior on the new oldest state, so the biases keep what every earlier scan said about them.
+// The first state gets a prior from the config: tight on the pose (it defines the odometry
+// frame), loose on velocity and biases. The direction of gravity in that frame is estimated
+// too (imu_gravity_factor.h): a static start cannot tell a tilt from an accelerometer bias,
+// the first turns can. `marginalize: false` keeps the older scheme for
+// comparison: the oldest pose held fixed and its speed-bias re-centred on its last estimate.
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <deque>
 #include <memory>
 #include <optional>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
-
+#include "estimator/factors/marginal_prior_factor.h"
 #include "estimator/imu/imu_noise.h"
 #include "estimator/imu/imu_preintegration.h"
 #include "estimator/imu/nav_state.h"
@@ -21,14 +25,26 @@
 namespace galio {
 
 struct WindowConfig {
-  int size = 10;                        // states in the window
-  int max_iterations = 6;               // solver iterations per scan
-  double lidar_information_scale = 1.0;  // < 1 discounts correlated registration points [-]
+  int size = 10;                                // states in the window
+  int max_iterations = 6;                       // solver iterations per scan
+  double lidar_information_scale = 1.0;         // < 1 discounts correlated registration points [-]
   double lidar_min_translation_sigma_m = 0.01;  // no LiDAR pose is trusted more than this [m]
   double lidar_min_rotation_sigma_deg = 0.05;   // nor more than this [deg]
-  double prior_velocity_sigma_mps = 0.05;   // anchor state's velocity prior [m/s]
-  double prior_gyro_bias_sigma = 2e-3;      // anchor state's gyro bias prior [rad/s]
-  double prior_accel_bias_sigma = 0.2;      // anchor state's accel bias prior [m/s^2]
+  bool marginalize = true;                      // Schur complement for what leaves the window
+  bool estimate_gravity = true;                 // gravity's direction is a window parameter
+  // Tighter than the turn-on accelerometer bias over g (about 1.2 deg): until the first turn,
+  // tilt and bias are one unobservable combination, and a looser prior let it wander (harbor:
+  // 0.3 deg of pitch and 1.7 m of height after 100 s straight with 1.5 deg).
+  double prior_tilt_sigma_deg = 0.5;       // its prior at the first state [deg]
+  double prior_position_sigma_m = 1e-3;    // first state's position prior [m]
+  double prior_rotation_sigma_deg = 0.01;  // first state's attitude prior [deg]
+  double prior_velocity_sigma_mps = 0.05;  // first state's velocity prior [m/s]
+  double prior_gyro_bias_sigma = 2e-3;     // first state's gyro bias prior [rad/s]
+  double prior_accel_bias_sigma = 0.2;     // first state's accel bias prior [m/s^2]
+  // The rear axle does not slide sideways (lateral_velocity_factor.h); 0 turns it off (not a
+  // ground vehicle). The axle's default is the simulator's car (scenes/vehicle.xml).
+  double lateral_velocity_sigma_mps = 0.05;
+  Eigen::Vector3d rear_axle_in_imu_m = Eigen::Vector3d(-1.35, 0.0, -1.02);
   double repropagate_gyro_bias = 2e-3;   // re-integrate when the bias moved this far [rad/s]
   double repropagate_accel_bias = 0.05;  // [m/s^2]
 
@@ -42,12 +58,26 @@ struct WindowConfig {
              "floor of the LiDAR pose translation sigma");
     v.Double("lidar_min_rotation_sigma_deg", &lidar_min_rotation_sigma_deg, "deg", 1e-5, 10,
              "floor of the LiDAR pose rotation sigma");
+    v.Bool("marginalize", &marginalize,
+           "marginalise leaving states (false: fix the oldest pose, re-centre its prior)");
+    v.Bool("estimate_gravity", &estimate_gravity,
+           "estimate the direction of gravity in the window (needs marginalize)");
+    v.Double("prior_tilt_sigma_deg", &prior_tilt_sigma_deg, "deg", 1e-6, 30,
+             "prior sigma of gravity's direction at the first state");
+    v.Double("prior_position_sigma_m", &prior_position_sigma_m, "m", 1e-8, 100,
+             "position prior sigma of the first state");
+    v.Double("prior_rotation_sigma_deg", &prior_rotation_sigma_deg, "deg", 1e-8, 180,
+             "attitude prior sigma of the first state");
     v.Double("prior_velocity_sigma_mps", &prior_velocity_sigma_mps, "m/s", 1e-6, 100,
-             "velocity prior sigma of the window's oldest state");
+             "velocity prior sigma of the first state (and of the oldest, unmarginalised)");
     v.Double("prior_gyro_bias_sigma", &prior_gyro_bias_sigma, "rad/s", 1e-8, 1,
-             "gyro bias prior sigma of the window's oldest state");
+             "gyro bias prior sigma of the first state (and of the oldest, unmarginalised)");
     v.Double("prior_accel_bias_sigma", &prior_accel_bias_sigma, "m/s^2", 1e-8, 10,
-             "accel bias prior sigma of the window's oldest state");
+             "accel bias prior sigma of the first state (and of the oldest, unmarginalised)");
+    v.Double("lateral_velocity_sigma_mps", &lateral_velocity_sigma_mps, "m/s", 0, 100,
+             "sigma of the rear axle's sideways speed (0: no non-holonomic constraint)");
+    v.Vec3("rear_axle_in_imu_m", &rear_axle_in_imu_m, "m",
+           "centre of the rear axle in the IMU frame");
     v.Double("repropagate_gyro_bias", &repropagate_gyro_bias, "rad/s", 0, 1,
              "gyro bias change that triggers re-integration");
     v.Double("repropagate_accel_bias", &repropagate_accel_bias, "m/s^2", 0, 10,
@@ -62,31 +92,45 @@ class SlidingWindow {
 
   // Adds a state initialised at `initial`. `imu` integrates from the previous state to this
   // one (absent for the first state). The LiDAR pose, when given, constrains the state with
-  // `information` (6x6 in the PoseManifold tangent).
+  // `information` (6x6 in the PoseManifold tangent). `gyro` (the reading at the state's time,
+  // bias included) enables the lateral-velocity constraint on the state.
   void Add(const NavState& initial, std::optional<PreintegratedImu> imu,
            const std::optional<Eigen::Isometry3d>& lidar_pose,
-           const Eigen::Matrix<double, 6, 6>& information);
+           const Eigen::Matrix<double, 6, 6>& information,
+           const std::optional<Eigen::Vector3d>& gyro = std::nullopt);
 
-  // Optimises every state but the oldest's pose. Returns false when the solver failed (the states
-  // keep their previous values).
+  // Optimises the window (with `marginalize: false`, every state but the oldest's pose). Returns
+  // false when the solver failed (the states keep their previous values).
   bool Optimize();
 
-  // The world frame changed: x_new = T x_old for every pose and velocity; with accel_bias,
-  // every state takes that bias (the one that goes with the new frame).
-  void Transform(const Eigen::Isometry3d& T, const std::optional<Eigen::Vector3d>& accel_bias);
+  // The world frame changed: x_new = T x_old for every pose and velocity, and gravity's tilt
+  // by tilt_change (to first order; ReLevel: T turns by Exp(-tilt), tilt_change = -tilt).
+  void Transform(const Eigen::Isometry3d& T, const Eigen::Vector2d& tilt_change);
+
+  // Gravity's direction in the world frame: the tilt [rad] about world x and y, and g itself.
+  Eigen::Vector2d tilt() const { return Eigen::Vector2d(tilt_[0], tilt_[1]); }
+  Eigen::Vector3d gravity() const;
 
   size_t size() const { return states_.size(); }
   bool empty() const { return states_.empty(); }
   NavState newest() const;
   NavState at(size_t i) const;
+  // The prior on the oldest state (marginalisation, or the first state's), if any.
+  const std::optional<LinearPrior>& prior() const { return prior_; }
 
  private:
   struct State;
   Eigen::Matrix<double, 6, 6> LidarSqrtInformation(const Eigen::Matrix<double, 6, 6>& info) const;
+  // The config's prior on the first state.
+  LinearPrior FirstPrior(const State& s) const;
+  // Folds the oldest state into a prior on the next one; false leaves the prior unchanged.
+  bool MarginalizeOldest();
 
   WindowConfig config_;
   ImuNoiseConfig noise_;
   std::deque<std::unique_ptr<State>> states_;
+  std::optional<LinearPrior> prior_;  // on states_.front() and the tilt
+  double tilt_[2] = {0, 0};           // gravity's tilt, an ImuGravityFactor block [rad]
 };
 
 }  // namespace galio

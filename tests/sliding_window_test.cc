@@ -1,0 +1,154 @@
+// The sliding window on a synthetic drive: IMU from a known turning trajectory in a frame whose
+// gravity is tilted (what a static start leaves), LiDAR poses with noise. Marginalisation must
+// keep what the dropped states knew: a short window then agrees with one holding every state,
+// and it recovers the tilt and the biases, which a short window with a fixed anchor cannot.
+#include "estimator/window/sliding_window.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "estimator/factors/imu_gravity_factor.h"
+#include "estimator/geometry/so3.h"
+#include "estimator/imu/imu_preintegration.h"
+#include "estimator/spline/se3_spline.h"
+#include "tests/spline_imu.h"
+
+namespace galio {
+namespace {
+
+constexpr double kDuration = 8.0;   // [s]
+constexpr double kScanRate = 10.0;  // [Hz]
+constexpr double kDeg = M_PI / 180.0;
+const Eigen::Vector3d kGyroBias(0.002, -0.001, 0.003);
+const Eigen::Vector3d kAccelBias(0.08, -0.06, 0.05);
+const double kTilt[2] = {0.4 * kDeg, -0.3 * kDeg};  // gravity's true tilt in the frame
+
+// A car-like drive: forward at 5 m/s, weaving (yaw swings by +-70 deg) over gentle pitch.
+Se3Spline MakeDrive() {
+  Se3Spline s(-0.3, 0.05);
+  double yaw = 0;
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int k = 0; k <= 200; ++k) {
+    const double t = -0.3 + 0.05 * k;
+    const double yaw_rate = 0.6 * std::cos(0.8 * t);
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(0.02 * std::sin(0.5 * t), Eigen::Vector3d::UnitY()))
+                     .toRotationMatrix();
+    T.translation() = p;
+    s.Push(T);
+    yaw += yaw_rate * 0.05;
+    p += 0.05 * 5.0 * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+  }
+  return s;
+}
+
+struct Drive {
+  Se3Spline spline = MakeDrive();
+  std::vector<ImuSample> imu;
+  ImuNoiseConfig noise;
+
+  Drive() {
+    // Noise-free readings: the test is about what the window keeps, not about noise.
+    imu = test::SynthesizeImu(spline, 0.0, kDuration + 0.01,
+                              GravityFromTilt(kTilt, noise.gravity_mps2), kGyroBias, kAccelBias);
+  }
+  NavState Truth(double t) const {
+    const Se3Spline::Kinematics kin = spline.Evaluate(t);
+    NavState x;
+    x.t = t;
+    x.T_world_imu = kin.T_world_body;
+    x.v_world = kin.v_world;
+    x.gyro_bias = kGyroBias;
+    x.accel_bias = kAccelBias;
+    return x;
+  }
+};
+
+struct Result {
+  NavState newest;
+  Eigen::Vector2d tilt;
+};
+
+// Runs the window over the drive, each state starting from the truth perturbed, each LiDAR
+// pose the truth with 1 cm / 0.05 deg of noise (the same draws for every configuration).
+Result RunWindow(const Drive& drive, const WindowConfig& config) {
+  SlidingWindow window(config, drive.noise);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double sigma_p = 0.01, sigma_r = 0.05 * kDeg;
+  Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Zero();
+  info.diagonal() << Eigen::Vector3d::Constant(1 / (sigma_p * sigma_p)),
+      Eigen::Vector3d::Constant(1 / (sigma_r * sigma_r));
+  NavState first = drive.Truth(0.0);
+  first.gyro_bias.setZero();
+  first.accel_bias.setZero();
+  window.Add(first, std::nullopt, std::nullopt, Eigen::Matrix<double, 6, 6>::Zero());
+  const int scans = static_cast<int>(kDuration * kScanRate);
+  for (int k = 1; k <= scans; ++k) {
+    const double t0 = (k - 1) / kScanRate, t1 = k / kScanRate;
+    const NavState previous = window.newest();
+    PreintegratedImu pre = PreintegrateBetween(drive.imu, t0, t1, drive.noise, previous.gyro_bias,
+                                               previous.accel_bias);
+    Eigen::Isometry3d measured = drive.Truth(t1).T_world_imu;
+    measured.translation() += sigma_p * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    measured.linear() =
+        measured.linear() * ExpSO3(sigma_r * Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    NavState initial = previous;  // a rough start: the previous state moved to the measurement
+    initial.t = t1;
+    initial.T_world_imu = measured;
+    window.Add(initial, std::move(pre), measured, info);
+    EXPECT_TRUE(window.Optimize());
+  }
+  return {window.newest(), window.tilt()};
+}
+
+double PositionError(const NavState& a, const NavState& b) {
+  return (a.T_world_imu.translation() - b.T_world_imu.translation()).norm();
+}
+
+class SlidingWindowTest : public ::testing::Test {
+ protected:
+  Drive drive_;
+  NavState truth_ = drive_.Truth(kDuration);
+};
+
+TEST_F(SlidingWindowTest, MarginalisedShortWindowMatchesTheFullBatch) {
+  WindowConfig short_window;
+  short_window.size = 10;
+  short_window.lateral_velocity_sigma_mps = 0;  // not a car at the IMU: no axle constraint
+  WindowConfig batch = short_window;
+  batch.size = 100;  // holds every state: nothing is ever marginalised
+  const Result a = RunWindow(drive_, short_window);
+  const Result b = RunWindow(drive_, batch);
+  // Linearisation points differ, nothing else: millimetres, against the 1 cm pose noise.
+  EXPECT_LT(PositionError(a.newest, b.newest), 0.003);
+  EXPECT_LT((a.newest.v_world - b.newest.v_world).norm(), 0.003);
+  EXPECT_LT((a.newest.accel_bias - b.newest.accel_bias).norm(), 0.002);
+  EXPECT_LT((a.newest.gyro_bias - b.newest.gyro_bias).norm(), 2e-5);
+  EXPECT_LT((a.tilt - b.tilt).norm(), 0.005 * kDeg);
+}
+
+TEST_F(SlidingWindowTest, RecoversTiltAndBiasesThatAFixedAnchorCannot) {
+  WindowConfig config;
+  config.size = 10;
+  config.lateral_velocity_sigma_mps = 0;
+  const Result marginalised = RunWindow(drive_, config);
+  const Eigen::Vector2d true_tilt(kTilt[0], kTilt[1]);
+  // Eight seconds of weaving separate tilt from accelerometer bias: 0.7 deg of tilt and
+  // 0.1 m/s^2 of bias are found to a small fraction.
+  EXPECT_LT((marginalised.tilt - true_tilt).norm(), 0.05 * kDeg);
+  EXPECT_LT((marginalised.newest.accel_bias - kAccelBias).norm(), 0.01);
+  EXPECT_LT((marginalised.newest.gyro_bias - kGyroBias).norm(), 2e-4);
+
+  config.marginalize = false;  // the older scheme: gravity fixed to -z, bias prior re-centred
+  const Result anchored = RunWindow(drive_, config);
+  EXPECT_GT((anchored.newest.accel_bias - kAccelBias).norm(),
+            3.0 * (marginalised.newest.accel_bias - kAccelBias).norm());
+}
+
+}  // namespace
+}  // namespace galio
