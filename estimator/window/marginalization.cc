@@ -15,11 +15,15 @@ namespace {
 constexpr double kAbsoluteEigenFloor = 1e-10;
 constexpr double kRelativeEigenFloor = 1e-14;
 
+template <class Values>
+double EigenFloor(const Values& eigenvalues) {
+  return std::max(kAbsoluteEigenFloor, kRelativeEigenFloor * eigenvalues.maxCoeff());
+}
+
 template <int N>
 Eigen::Matrix<double, N, N> PseudoInverse(const Eigen::Matrix<double, N, N>& A) {
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eig(0.5 * (A + A.transpose()));
-  const double floor =
-      std::max(kAbsoluteEigenFloor, kRelativeEigenFloor * eig.eigenvalues().maxCoeff());
+  const double floor = EigenFloor(eig.eigenvalues());
   Eigen::Matrix<double, N, 1> inv = Eigen::Matrix<double, N, 1>::Zero();
   for (int i = 0; i < N; ++i) {
     if (eig.eigenvalues()[i] > floor) inv[i] = 1.0 / eig.eigenvalues()[i];
@@ -27,7 +31,7 @@ Eigen::Matrix<double, N, N> PseudoInverse(const Eigen::Matrix<double, N, N>& A) 
   return eig.eigenvectors() * inv.asDiagonal() * eig.eigenvectors().transpose();
 }
 
-// Where a block's tangent starts in [dropped state | kept state | tilt], and its size.
+// Where a block's tangent starts in [dropped state | kept state | tilt].
 int Offset(Marginalizer::Slot s) {
   switch (s) {
     case Marginalizer::Slot::kDropPose:
@@ -102,8 +106,7 @@ LinearPrior Marginalizer::Marginalize(const double* pose_keep, const double* spe
 
   // J^T J = H_prior and J^T r0 = b_prior, from the eigen-decomposition of H_prior.
   const Eigen::SelfAdjointEigenSolver<MatrixPd> eig(0.5 * (H_prior + H_prior.transpose()));
-  const double floor =
-      std::max(kAbsoluteEigenFloor, kRelativeEigenFloor * eig.eigenvalues().maxCoeff());
+  const double floor = EigenFloor(eig.eigenvalues());
   VectorPd sqrt_values = VectorPd::Zero(), inv_sqrt_values = VectorPd::Zero();
   for (int i = 0; i < k; ++i) {
     const double s = eig.eigenvalues()[i];

@@ -76,6 +76,14 @@ void SlidingWindow::Add(const NavState& initial, std::optional<PreintegratedImu>
   }
 }
 
+SpeedBiasPriorFactor::Vector9d SlidingWindow::SpeedBiasPriorSigma() const {
+  SpeedBiasPriorFactor::Vector9d sigma;
+  sigma << Eigen::Vector3d::Constant(config_.prior_velocity_sigma_mps),
+      Eigen::Vector3d::Constant(config_.prior_gyro_bias_sigma),
+      Eigen::Vector3d::Constant(config_.prior_accel_bias_sigma);
+  return sigma;
+}
+
 LinearPrior SlidingWindow::FirstPrior(const State& s) const {
   LinearPrior prior;
   std::copy(s.pose, s.pose + 7, prior.pose_lin);
@@ -84,10 +92,7 @@ LinearPrior SlidingWindow::FirstPrior(const State& s) const {
   VectorPd sigma;
   sigma << Eigen::Vector3d::Constant(config_.prior_position_sigma_m),
       Eigen::Vector3d::Constant(config_.prior_rotation_sigma_deg * M_PI / 180.0),
-      Eigen::Vector3d::Constant(config_.prior_velocity_sigma_mps),
-      Eigen::Vector3d::Constant(config_.prior_gyro_bias_sigma),
-      Eigen::Vector3d::Constant(config_.prior_accel_bias_sigma),
-      Eigen::Vector2d::Constant(config_.prior_tilt_sigma_deg * M_PI / 180.0);
+      SpeedBiasPriorSigma(), Eigen::Vector2d::Constant(config_.prior_tilt_sigma_deg * M_PI / 180.0);
   prior.J = sigma.cwiseInverse().asDiagonal();
   return prior;
 }
@@ -166,12 +171,9 @@ bool SlidingWindow::Optimize() {
     }
   } else {
     problem.SetParameterBlockConstant(states_.front()->pose);
-    SpeedBiasPriorFactor::Vector9d mean, sigma;
-    mean = Eigen::Map<const SpeedBiasPriorFactor::Vector9d>(states_.front()->speed_bias);
-    sigma << Eigen::Vector3d::Constant(config_.prior_velocity_sigma_mps),
-        Eigen::Vector3d::Constant(config_.prior_gyro_bias_sigma),
-        Eigen::Vector3d::Constant(config_.prior_accel_bias_sigma);
-    problem.AddResidualBlock(SpeedBiasPriorFactor::Create(mean, sigma), nullptr,
+    const SpeedBiasPriorFactor::Vector9d mean =
+        Eigen::Map<const SpeedBiasPriorFactor::Vector9d>(states_.front()->speed_bias);
+    problem.AddResidualBlock(SpeedBiasPriorFactor::Create(mean, SpeedBiasPriorSigma()), nullptr,
                              states_.front()->speed_bias);
   }
   for (size_t i = 0; i < states_.size(); ++i) {

@@ -121,8 +121,10 @@ class SlidingWindow {
  private:
   struct State;
   Eigen::Matrix<double, 6, 6> LidarSqrtInformation(const Eigen::Matrix<double, 6, 6>& info) const;
-  // The config's prior on the first state.
+  // The config's prior on the first state, and its velocity-and-biases part (also the oldest
+  // state's prior when not marginalising).
   LinearPrior FirstPrior(const State& s) const;
+  Eigen::Matrix<double, 9, 1> SpeedBiasPriorSigma() const;
   // Folds the oldest state into a prior on the next one; false leaves the prior unchanged.
   bool MarginalizeOldest();
 
