@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 #include <tuple>
@@ -148,6 +149,41 @@ TEST(VoxelMap, InsertScanTransformsBodyPointsIntoTheWorld) {
   ASSERT_EQ(map.KNearest(FeatureClass::kGround, Eigen::Vector3d(8, 20, 0), 1, 0.5, &p, &sq), 1);
   EXPECT_LT((p - Eigen::Vector3d(8, 20, 0)).norm(), 1e-12);
   EXPECT_EQ(map.NumPoints(FeatureClass::kSurface), 0u);
+}
+
+// Re-levelling turns the map every few seconds: each turn must keep every point where T puts
+// it and the weight of its sightings, or the map would thin out and forget its averaging.
+TEST(VoxelMap, TransformKeepsEveryPointAndItsWeight) {
+  VoxelMapConfig config;
+  config.max_points_per_voxel = 200;  // room for the turned voxels: no capacity losses here
+  VoxelMap map(config);
+  std::mt19937_64 rng(5);
+  // Dense enough that many points sit within the spacing of a neighbour across a voxel face.
+  map.Insert(FeatureClass::kSurface, UniformPoints(20000, 4.0, &rng));
+  // One point sighted four times at the same place, far from the others.
+  const Eigen::Vector3d lone(30.05, 30.05, 30.05);
+  for (int k = 0; k < 4; ++k) map.Insert(FeatureClass::kEdge, {lone});
+  const std::vector<Eigen::Vector3d> before = map.Points(FeatureClass::kSurface);
+
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.01, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+  T.translation() << 0.013, -0.027, 0.004;
+  map.Transform(T);
+  ASSERT_EQ(map.NumPoints(FeatureClass::kSurface), before.size());
+  for (const Eigen::Vector3d& p : before) {
+    Eigen::Vector3d q;
+    double sq;
+    ASSERT_EQ(map.KNearest(FeatureClass::kSurface, T * p, 1, 0.1, &q, &sq), 1);
+    EXPECT_LT(std::sqrt(sq), 1e-5);  // float offsets in the voxel
+  }
+  // A fifth sighting 0.05 m off moves the four-times-seen point by a fifth of that.
+  const Eigen::Vector3d moved = T * lone;
+  map.Insert(FeatureClass::kEdge, {moved + Eigen::Vector3d(0.05, 0, 0)});
+  Eigen::Vector3d q;
+  double sq;
+  ASSERT_EQ(map.KNearest(FeatureClass::kEdge, moved, 1, 0.5, &q, &sq), 1);
+  EXPECT_NEAR(q.x() - moved.x(), 0.01, 1e-5);
+  EXPECT_EQ(map.NumPoints(FeatureClass::kEdge), 1u);
 }
 
 TEST(VoxelMap, RemovalBoundsSizeAndMemoryOverALongDrive) {

@@ -55,8 +55,7 @@ void VoxelGrid::Grow() {
   }
 }
 
-bool VoxelGrid::Insert(const Eigen::Vector3d& p) {
-  const Eigen::Vector3i ijk = Coordinates(p);
+size_t VoxelGrid::SlotFor(const Eigen::Vector3i& ijk) {
   const uint64_t key = Pack(ijk);
   size_t slot = Probe(key);
   if (slots_[slot].key == kEmpty) {
@@ -69,6 +68,43 @@ bool VoxelGrid::Insert(const Eigen::Vector3d& p) {
     offsets_.resize(offsets_.size() + capacity_);
     merged_.resize(merged_.size() + capacity_);
   }
+  return slot;
+}
+
+void VoxelGrid::Transform(const Eigen::Isometry3d& T) {
+  struct Moved {
+    Eigen::Vector3d p;
+    uint8_t merged;
+  };
+  std::vector<Moved> moved;
+  moved.reserve(num_points_);
+  for (size_t v = 0; v < keys_.size(); ++v) {
+    const Eigen::Vector3d corner = Corner(keys_[v]);
+    const size_t base = v * capacity_;
+    const int count = slots_[Probe(keys_[v])].count;
+    for (int i = 0; i < count; ++i) {
+      moved.push_back({T * (corner + offsets_[base + i].cast<double>()), merged_[base + i]});
+    }
+  }
+  Clear();
+  // Placed as they are, not inserted: neighbours the new voxel boundaries bring within the
+  // spacing stay two points, and each keeps the weight of its sightings.
+  for (const Moved& m : moved) {
+    const Eigen::Vector3i ijk = Coordinates(m.p);
+    const size_t slot = SlotFor(ijk);
+    const int count = slots_[slot].count;
+    if (count >= capacity_) continue;  // a voxel the turn crowded past its capacity
+    const size_t base = static_cast<size_t>(slots_[slot].voxel) * capacity_;
+    offsets_[base + count] = (m.p - ijk.cast<double>() * voxel_size_).cast<float>();
+    merged_[base + count] = m.merged;
+    ++slots_[slot].count;
+    ++num_points_;
+  }
+}
+
+bool VoxelGrid::Insert(const Eigen::Vector3d& p) {
+  const Eigen::Vector3i ijk = Coordinates(p);
+  const size_t slot = SlotFor(ijk);
   const size_t base = static_cast<size_t>(slots_[slot].voxel) * capacity_;
   const int count = slots_[slot].count;
   const Eigen::Vector3f offset = (p - ijk.cast<double>() * voxel_size_).cast<float>();

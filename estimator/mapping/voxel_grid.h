@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <vector>
 
@@ -48,6 +49,9 @@ class VoxelGrid {
     view->count = s.count;
     return true;
   }
+  // Moves every point by T (the world frame turned), keeping each point and its weight of
+  // merged sightings; only a voxel the turn crowds past its capacity loses points.
+  void Transform(const Eigen::Isometry3d& T);
   // Drops voxels whose centre is farther than radius_m from centre; returns points removed.
   size_t RemoveFarFrom(const Eigen::Vector3d& centre, double radius_m);
   void Clear();
@@ -87,6 +91,8 @@ class VoxelGrid {
     while (slots_[i].key != key && slots_[i].key != kEmpty) i = (i + 1) & mask_;
     return i;
   }
+  // The slot of voxel ijk, created empty if it does not exist.
+  size_t SlotFor(const Eigen::Vector3i& ijk);
   [[noreturn]] static void ThrowOutOfRange(const Eigen::Vector3d& p);
   void Grow();
   void EraseSlot(size_t slot);

@@ -153,12 +153,7 @@ std::vector<Eigen::Vector3d> VoxelMap::Points(FeatureClass c) const {
 }
 
 void VoxelMap::Transform(const Eigen::Isometry3d& T) {
-  for (int c = 0; c < kFeatureClassCount; ++c) {
-    std::vector<Eigen::Vector3d> points = Points(static_cast<FeatureClass>(c));
-    for (Eigen::Vector3d& p : points) p = T * p;
-    grids_[c].Clear();
-    Insert(static_cast<FeatureClass>(c), points);
-  }
+  for (VoxelGrid& grid : grids_) grid.Transform(T);
 }
 
 }  // namespace galio
