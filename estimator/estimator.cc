@@ -165,12 +165,17 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   previous_state_ = state_;
   state_ = next;
   if (fuse) {
+    // Decided once per interval of the data's time, at its first revolution: were it decided
+    // at whichever revolution the tilt first crosses the threshold, two runs of nearly the same
+    // input would turn the frame at different revolutions.
+    const int64_t slot = static_cast<int64_t>(std::floor(state_.t / config_.relevel.interval_s));
     const double tilt_deg = window_.tilt().norm() * 180.0 / M_PI;
-    if (tilt_deg > config_.relevel.min_tilt_deg &&
-        state_.t - last_relevel_t_ >= config_.relevel.min_interval_s) {
-      out.frame_change = ReLevel();
-      out.relevelled_deg = tilt_deg;
-      last_relevel_t_ = state_.t;
+    if (config_.relevel.enabled && slot != last_relevel_slot_) {
+      last_relevel_slot_ = slot;
+      if (tilt_deg >= config_.relevel.min_tilt_deg) {
+        out.frame_change = ReLevel();
+        out.relevelled_deg = tilt_deg;
+      }
     }
   }
   const auto t_window = Clock::now();

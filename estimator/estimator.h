@@ -94,7 +94,7 @@ class Estimator {
   std::optional<NavState> previous_state_;  // the state one scan earlier (velocity, CV model)
   int bootstrap_scans_ = 0;
   double last_accepted_t_ = 0;  // [s] the last registration the gate let through
-  double last_relevel_t_ = 0;   // [s]
+  int64_t last_relevel_slot_ = -1;  // floor(t / relevel.interval_s) last checked
 };
 
 }  // namespace galio

@@ -75,7 +75,11 @@ struct Result {
 
 // Runs the window over the drive, each state starting from the truth perturbed, each LiDAR
 // pose the truth with 1 cm / 0.05 deg of noise (the same draws for every configuration).
-Result RunWindow(const Drive& drive, const WindowConfig& config) {
+// With relevel, after every scan the frame is turned so the estimated gravity points down -z
+// again (as the estimator does), the turns accumulating in *T_total; later measurements arrive
+// in the turned frame, as registrations against the turned map do.
+Result RunWindow(const Drive& drive, const WindowConfig& config,
+                 Eigen::Isometry3d* T_total = nullptr) {
   SlidingWindow window(config, drive.noise);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
@@ -97,11 +101,22 @@ Result RunWindow(const Drive& drive, const WindowConfig& config) {
     measured.translation() += sigma_p * Eigen::Vector3d(n(rng), n(rng), n(rng));
     measured.linear() =
         measured.linear() * ExpSO3(sigma_r * Eigen::Vector3d(n(rng), n(rng), n(rng)));
+    if (T_total) measured = *T_total * measured;
     NavState initial = previous;  // a rough start: the previous state moved to the measurement
     initial.t = t1;
     initial.T_world_imu = measured;
     window.Add(initial, std::move(pre), measured, info);
     EXPECT_TRUE(window.Optimize());
+    if (T_total) {
+      const Eigen::Vector2d tilt = window.tilt();
+      const Eigen::Matrix3d R = ExpSO3(Eigen::Vector3d(-tilt.x(), -tilt.y(), 0.0));
+      const Eigen::Vector3d pivot = window.newest().T_world_imu.translation();
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+      T.linear() = R;
+      T.translation() = pivot - R * pivot;
+      window.Transform(T, -tilt);
+      *T_total = T * *T_total;
+    }
   }
   return {window.newest(), window.tilt()};
 }
@@ -148,6 +163,30 @@ TEST_F(SlidingWindowTest, RecoversTiltAndBiasesThatAFixedAnchorCannot) {
   const Result anchored = RunWindow(drive_, config);
   EXPECT_GT((anchored.newest.accel_bias - kAccelBias).norm(),
             3.0 * (marginalised.newest.accel_bias - kAccelBias).norm());
+}
+
+// Re-levelling is a change of coordinates: turning the window, its marginal prior and the
+// measurements after every scan must give the same estimate, turned.
+TEST_F(SlidingWindowTest, ReLevellingAfterEveryScanChangesOnlyTheFrame) {
+  WindowConfig config;
+  config.size = 10;
+  config.lateral_velocity_sigma_mps = 0;
+  const Result plain = RunWindow(drive_, config);
+  Eigen::Isometry3d T_total = Eigen::Isometry3d::Identity();
+  const Result turned = RunWindow(drive_, config, &T_total);
+  const Eigen::Isometry3d back = T_total.inverse() * turned.newest.T_world_imu;
+  EXPECT_LT((back.translation() - plain.newest.T_world_imu.translation()).norm(), 1e-4);
+  EXPECT_LT(
+      Eigen::AngleAxisd(back.linear().transpose() * plain.newest.T_world_imu.linear()).angle(),
+      1e-4 * kDeg);
+  EXPECT_LT((turned.newest.accel_bias - plain.newest.accel_bias).norm(), 1e-5);
+  EXPECT_LT((turned.newest.gyro_bias - plain.newest.gyro_bias).norm(), 1e-7);
+  EXPECT_LT(turned.tilt.norm(), 1e-3 * kDeg);  // levelled after the last scan
+  // And the turns add up to the tilt the plain run estimated.
+  const Eigen::Vector3d g_back = T_total.linear().transpose() * Eigen::Vector3d(0, 0, -1);
+  const Eigen::Vector3d g_plain = GravityFromTilt(kTilt, 1.0);
+  EXPECT_LT((g_back - GravityFromTilt(plain.tilt.data(), 1.0)).norm(), 1e-5);
+  EXPECT_LT((g_back - g_plain).norm(), 0.05 * kDeg);
 }
 
 }  // namespace

@@ -1,7 +1,10 @@
 // Keeping the odometry frame level while driving. The sliding window estimates the direction
-// of gravity in the frame (window.estimate_gravity); once it has moved from -z by more than
-// min_tilt_deg, the estimator turns the whole estimate (map, window, states) about the current
-// position so that gravity points down -z again, and earlier outputs move with it.
+// of gravity in the frame (window.estimate_gravity). At the first revolution of every
+// interval_s of the data's time, if that estimate is min_tilt_deg or more from -z, the
+// estimator turns the whole estimate (map, window, states) about the current position so that
+// gravity points down -z again, and earlier outputs move with it. Deciding on a fixed schedule
+// keeps nearly equal inputs (a live run and its recording) turning the frame at the same
+// revolutions.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,16 +13,19 @@
 namespace galio {
 
 struct ReLevelConfig {
-  // Not smaller: below this a re-level mostly turns noise, re-hashes the map for nothing, and
-  // makes two runs of nearly the same input differ by when the frame turned.
-  double min_tilt_deg = 0.2;    // re-level once gravity is this far from -z [deg]
-  double min_interval_s = 2.0;  // and at most this often (each turn re-hashes the map) [s]
+  bool enabled = true;
+  double interval_s = 2.0;  // between decisions [s]
+  // Not smaller: turning by every small tilt made the harbor odometry worse on five seeds out
+  // of five (one diverged), for reasons not yet understood; the window itself is exactly
+  // invariant to the turn (tested), so the cause is outside it.
+  double min_tilt_deg = 0.2;  // [deg]
 
   template <class V>
   void VisitParams(V& v) {
+    v.Bool("enabled", &enabled, "re-level the frame with the window's gravity estimate");
+    v.Double("interval_s", &interval_s, "s", 0.1, 1e4, "data time between re-level decisions");
     v.Double("min_tilt_deg", &min_tilt_deg, "deg", 0, 10,
-             "re-level the frame once gravity's estimate is this far from -z");
-    v.Double("min_interval_s", &min_interval_s, "s", 0, 1e4, "time between re-levellings");
+             "re-level only when gravity's estimate is this far from -z");
   }
 };
 

@@ -28,7 +28,10 @@ struct WindowConfig {
   int size = 10;                                // states in the window
   int max_iterations = 6;                       // solver iterations per scan
   double lidar_information_scale = 1.0;         // < 1 discounts correlated registration points [-]
-  double lidar_min_translation_sigma_m = 0.01;  // no LiDAR pose is trusted more than this [m]
+  // 5 mm, not 1 cm: with the IMU marginalised rather than re-anchored, a 1 cm floor let it
+  // outvote the LiDAR (harbor seeds 3, 7, 21 drifted 7.7, 1.4, 2.8 % over 100 m with 1 cm and
+  // 1.7, 0.9, 1.4 % with 5 mm; industrial seed 1's ATE fell from 0.19 to 0.16 m).
+  double lidar_min_translation_sigma_m = 0.005;  // no LiDAR pose is trusted more than this [m]
   double lidar_min_rotation_sigma_deg = 0.05;   // nor more than this [deg]
   bool marginalize = true;                      // Schur complement for what leaves the window
   bool estimate_gravity = true;                 // gravity's direction is a window parameter
