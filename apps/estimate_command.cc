@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <future>
 #include <memory>
 #include <optional>
 
@@ -52,8 +53,15 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   if (o.duration_s > 0) {
     while (n > 0 && dataset.scans()[n - 1].t_end > dataset.scans().front().t_start + o.duration_s) --n;
   }
+  // Revolution i + 1 is read and decoded on another thread while revolution i is processed.
+  auto load = [&dataset](size_t i) {
+    return std::async(std::launch::async, [&dataset, i] { return dataset.LoadScan(i); });
+  };
+  std::future<LidarScan> next;
+  if (n > 0) next = load(0);
   for (size_t i = 0; i < n; ++i) {
-    const LidarScan scan = dataset.LoadScan(i);
+    const LidarScan scan = next.get();
+    if (i + 1 < n) next = load(i + 1);
     // The IMU up to (and one sample past) the scan's last firing.
     while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t < scan.t_end)) {
       pipeline.AddImu(imu[next_imu++]);

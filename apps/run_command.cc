@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <future>
 #include <memory>
@@ -156,26 +157,28 @@ void Run(const RunOptions& o) {
   }
   const DatasetReader dataset(data.dir);
 
-  // 2, 3. The full system and the LiDAR-inertial baseline, in this process.
+  // 2, 3. The full system, then the LiDAR-inertial baseline. The GPS pose graph sits on top
+  // of the odometry and feeds nothing back into the estimator, so the estimator's own poses
+  // are, bit for bit, what it gives with the GPS off (run_cli_test checks this against
+  // `galio estimate --no-gps`): the baseline is taken from them instead of computed twice.
+  // Meanwhile the second core renders the scene for the figures.
   EstimateOptions estimate;
   estimate.dataset = data.dir;
   estimate.sets = config.estimator_sets;
   estimate.quiet = true;
   estimate.duration_s = o.duration_s;
-  // The baseline runs on the second core meanwhile (and builds no map).
-  EstimateOptions baseline = estimate;
-  baseline.out_dir = run.Path("lidar_inertial");
-  baseline.no_gps = true;
-  baseline.write_map = false;
-  std::future<EstimateSummary> li_future =
-      std::async(std::launch::async, [baseline] { return RunEstimate(baseline); });
   estimate.out_dir = run.Path("ours");
   estimate.no_gps = false;
+  const std::string figure_scene = data.source == RunDataset::Source::kGiven ? data.scene : o.scene;
+  SceneView scene_view;
+  std::future<void> scene_future = std::async(std::launch::async, [&] {
+    scene_view = RenderSceneView(figure_scene, data.seed);
+  });
   EstimateSummary ours;
   try {
     ours = RunEstimate(estimate);
   } catch (...) {
-    li_future.wait();  // never leave the thread writing into a folder being removed
+    scene_future.wait();  // never leave the thread running past what it refers to
     throw;
   }
   Stage(2, std::string(kOursName) +
@@ -184,10 +187,13 @@ void Run(const RunOptions& o) {
                Format("; GPS %.0f fixes, %.0f fused, %.0f rejected", ours.gps_fixes, ours.gps_used,
                       ours.gps_rejected) +
                (ours.gps_aligned ? "" : "; never aligned to ENU"));
-  const EstimateSummary li = li_future.get();
-  Stage(3,
-        std::string(kLidarInertialName) + Format(": %.0f revolutions in %.1f s (%.1fx real time)",
-                                                 li.revolutions, li.wall_s, data_s / li.wall_s));
+  const Trajectory odometry = ReadTum(run.Path("ours/trajectory_odometry.tum"));
+  std::filesystem::create_directories(run.Path("lidar_inertial"));
+  WriteTum(run.Path("lidar_inertial/trajectory.tum"), odometry);
+  Stage(3, std::string(kLidarInertialName) +
+               Format(": %.0f poses, the full system's odometry before the GPS graph",
+                      odometry.size()));
+  scene_future.get();
 
   // 4. The raw fixes, over the span the estimators processed.
   const double end_t = o.duration_s > 0 && !dataset.scans().empty()
@@ -216,8 +222,9 @@ void Run(const RunOptions& o) {
   // 6. Figures and report.
   const auto t_report = Clock::now();
   RunFigureInput figures_in;
-  figures_in.scene = data.source == RunDataset::Source::kGiven ? data.scene : o.scene;
+  figures_in.scene = figure_scene;
   figures_in.seed = data.seed;
+  figures_in.scene_view = &scene_view;
   figures_in.truth = &input.truth;
   figures_in.evaluation = &ev;
   figures_in.map_pcd = run.Path("ours/map.pcd");

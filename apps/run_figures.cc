@@ -31,15 +31,12 @@ struct Background {
   RgbImage image;
   TopViewMapping mapping;
 };
+
 Background TopViewOrPlain(const RunFigureInput& in, RunFigures* out) {
-  try {
-    TopViewOptions options;
-    options.scale_bar = false;  // the figure draws its own
-    const TopView view = RenderTopView(LoadScene(in.scene, in.seed), {}, options);
-    return {view.image, view.mapping};
-  } catch (const std::exception& e) {
-    out->warnings.push_back(std::string("trajectories.png drawn without the scene: ") + e.what());
-  }
+  const SceneView rendered = in.scene_view ? SceneView() : RenderSceneView(in.scene, in.seed);
+  const SceneView& scene = in.scene_view ? *in.scene_view : rendered;
+  if (scene.view) return {scene.view->image, scene.view->mapping};
+  out->warnings.push_back("trajectories.png drawn without the scene: " + scene.error);
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
   const RunEvaluation& ev = *in.evaluation;
@@ -102,6 +99,18 @@ void PositionErrorPlot(const RunEvaluation& ev, const std::string& path) {
 }
 
 }  // namespace
+
+SceneView RenderSceneView(const std::string& scene, uint64_t seed) {
+  SceneView out;
+  try {
+    TopViewOptions options;
+    options.scale_bar = false;  // the figure draws its own
+    out.view = RenderTopView(LoadScene(scene, seed), {}, options);
+  } catch (const std::exception& e) {
+    out.error = e.what();
+  }
+  return out;
+}
 
 RunFigures WriteRunFigures(const RunFigureInput& in) {
   namespace fs = std::filesystem;

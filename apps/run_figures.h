@@ -5,13 +5,24 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "apps/run_evaluation.h"
 #include "report/report_writer.h"
+#include "sim/renderer.h"
 
 namespace galio {
+
+// The scene seen from above, under trajectories.png. It needs neither the estimates nor the
+// truth, so `galio run` renders it on a core an estimator has finished with.
+struct SceneView {
+  std::optional<TopView> view;  // nullopt when it could not be rendered
+  std::string error;            // then: why
+};
+// Never throws: a scene that cannot be loaded or rendered is an error in the result.
+SceneView RenderSceneView(const std::string& scene, uint64_t seed);
 
 struct RunFigureInput {
   std::string scene;  // for the top view: scene name or YAML path, with its seed
@@ -20,6 +31,8 @@ struct RunFigureInput {
   const RunEvaluation* evaluation = nullptr;
   std::string map_pcd;  // the full system's map; no map figure when the file is missing
   std::string out_dir;  // where the PNGs go
+  // Rendered ahead by RenderSceneView(scene, seed); null: WriteRunFigures renders it.
+  const SceneView* scene_view = nullptr;
 };
 
 struct RunFigures {

@@ -40,9 +40,8 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
       options_(options),
       run_(run),
       estimator_(config, T_imu_lidar),
-      graph_(config.gps, gnss_lever_arm_m),
-      map_builder_(config.map_output),
-      thinning_(config.map_output.scan_voxel_size_m) {
+      graph_(config.gps, gnss_lever_arm_m) {
+  if (options.write_map) map_.emplace(config.map_output, T_imu_lidar);
   if (options.origin) {
     origin_ = options.origin;
     enu_.emplace(origin_->latitude, origin_->longitude, origin_->altitude);
@@ -127,18 +126,7 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
 }
 
 void RunPipeline::AddToMap(const LidarScan& scan, double t) {
-  // Thin the revolution to the map builder's resolution before de-skewing: the map keeps one
-  // point per scan voxel anyway, and de-skewing is the costly part.
-  map_input_.t_start = scan.t_start;
-  map_input_.t_end = scan.t_end;
-  positions_.clear();
-  for (const LidarPoint& p : scan.points) positions_.emplace_back(p.x, p.y, p.z);
-  thinning_.Downsample(positions_, &chosen_);
-  map_input_.points.clear();
-  for (int32_t k : chosen_) map_input_.points.push_back(scan.points[k]);
-  if (estimator_.DeskewLastScan(&map_input_)) {
-    map_builder_.AddScan(t, map_input_, T_imu_lidar_.translation());
-  }
+  if (estimator_.last_motion()) map_->Add(t, scan, *estimator_.last_motion());
 }
 
 void RunPipeline::WriteRows(const ScanEstimate& e, double gps_ms, double map_ms) {
@@ -224,9 +212,9 @@ void RunPipeline::WriteGpsOutputs(const Trajectory& final_poses) const {
 }
 
 // map.pcd from the stored revolutions placed with the final poses.
-void RunPipeline::WriteMap(const Trajectory& poses) const {
+void RunPipeline::WriteMap(const Trajectory& poses) {
   size_t k = 0;
-  const MapCloud map = map_builder_.Build([&](double t) -> std::optional<Eigen::Isometry3d> {
+  const MapCloud map = map_->Finish().Build([&](double t) -> std::optional<Eigen::Isometry3d> {
     while (k < poses.size() && poses[k].t < t - 1e-6) ++k;
     if (k < poses.size() && std::abs(poses[k].t - t) < 1e-6) return poses[k].T_world_body;
     return std::nullopt;

@@ -17,11 +17,11 @@
 
 #include <Eigen/Geometry>
 
+#include "apps/map_ingest.h"
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/staged_directory.h"
 #include "estimator/common/stamped_pose.h"
 #include "estimator/estimator.h"
-#include "estimator/frontend/voxel_filter.h"
 #include "estimator/geodesy/local_enu.h"
 #include "estimator/gnss/gps_pose_graph.h"
 #include "estimator/mapping/map_builder.h"
@@ -85,7 +85,7 @@ class RunPipeline {
   void WriteRows(const ScanEstimate& e, double gps_ms, double map_ms);
   void CloseTables();
   void WriteGpsOutputs(const Trajectory& final_poses) const;
-  void WriteMap(const Trajectory& poses) const;
+  void WriteMap(const Trajectory& poses);
 
   EstimatorConfig config_;
   Eigen::Isometry3d T_imu_lidar_;
@@ -93,8 +93,7 @@ class RunPipeline {
   const StagedDirectory& run_;
   Estimator estimator_;
   GpsPoseGraph graph_;
-  MapBuilder map_builder_;
-  VoxelDownsampler thinning_;
+  std::optional<MapIngest> map_;  // when writing the map
   std::optional<LocalEnu> enu_;
   std::optional<DatasetOrigin> origin_;
   std::deque<GpsMeasurement> pending_fixes_;  // not yet at or before a revolution's time
@@ -107,10 +106,6 @@ class RunPipeline {
   FILE* status_ = nullptr;
   std::optional<ScanEstimate> last_;
   std::optional<Eigen::Isometry3d> last_pose_;
-  // Scratch for the map's thinning.
-  std::vector<Eigen::Vector3f> positions_;
-  std::vector<int32_t> chosen_;
-  LidarScan map_input_;
 };
 
 }  // namespace galio

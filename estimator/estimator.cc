@@ -326,13 +326,13 @@ ScanMotion Estimator::PredictMotion(const LidarScan& scan, NavState* predicted) 
 void Estimator::DeskewFeatures(const ScanFeatures& features, const ScanMotion& motion,
                                double t_ref, FeatureCloud* for_registration,
                                FeatureCloud* for_map) const {
-  const Eigen::Isometry3d T_ref_world = motion.Pose(t_ref).inverse();
+  const ScanWarp warp = deskewer_.Warp(motion, t_ref);
   const double t_start = features.t_start;
   auto convert = [&](const std::vector<FeaturePoint>& in, std::vector<Eigen::Vector3d>* out) {
     out->clear();
     out->reserve(in.size());
     for (const FeaturePoint& f : in) {
-      out->push_back(deskewer_.ToReference(motion, T_ref_world, f.p, t_start + f.time));
+      out->push_back(warp(f.p, t_start + f.time));
     }
   };
   convert(features.edges, &for_map->edges);

@@ -57,6 +57,8 @@ class Estimator {
   // along the motion used for it: x, y, z become the IMU frame at scan.t_end, for the map
   // builder. False before the first scan.
   bool DeskewLastScan(LidarScan* scan) const;
+  // The motion DeskewLastScan uses (nullopt before the first scan), for de-skewing elsewhere.
+  const std::optional<ScanMotion>& last_motion() const { return last_motion_; }
 
  private:
   bool Initialize(const LidarScan& scan, ScanEstimate* out);

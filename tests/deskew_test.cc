@@ -114,5 +114,28 @@ TEST(ScanMotion, InterpolatesTheSpline) {
   }
 }
 
+// The per-point warp blends tabulated affine maps instead of slerping poses; on the hard
+// manoeuvre (up to 1.1 rad/s) a point 100 m away lands within 5 um of the exact composition:
+// the chord error of a rotation blended over 0.1 s / 255 is 100 m x (1.1 x 0.39e-3)^2 / 8.
+TEST(ScanWarp, MatchesComposingTheInterpolatedPose) {
+  Trajectory knots;
+  for (double t = -0.1; t <= 0.2001; t += 0.02) knots.push_back({t, Truth(t)});
+  const ScanMotion m = ScanMotion::FromSplinePoses(knots, 0.0, 0.1, 256);
+  Eigen::Isometry3d T_imu_lidar = Eigen::Isometry3d::Identity();
+  T_imu_lidar.linear() = Eigen::AngleAxisd(0.1, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  T_imu_lidar.translation() = Eigen::Vector3d(0.1, 0.0, 0.5);
+  const double t_ref = 0.1;
+  const ScanWarp warp = Deskewer(T_imu_lidar).Warp(m, t_ref);
+  const Eigen::Isometry3d T_ref_world = m.Pose(t_ref).inverse();
+  double worst = 0;
+  for (double t = -0.01; t <= 0.11; t += 0.000731) {
+    const Eigen::Vector3f p(100.0f * std::cos(300 * t), 100.0f * std::sin(300 * t), -1.5f);
+    const Eigen::Vector3d exact = T_ref_world * m.Pose(t) * T_imu_lidar * p.cast<double>();
+    worst = std::max(worst, (warp(p, t) - exact).norm());
+  }
+  EXPECT_LT(worst, 5e-6);
+  EXPECT_GT(worst, 0.0);  // blending, not composing: the two differ, just not by much
+}
+
 }  // namespace
 }  // namespace galio

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -277,9 +278,10 @@ Drive DriveWithCar() {
   return drive;
 }
 
-MapCloud BuildDrive(const Drive& drive, bool carving, MapBuildStats* stats) {
+MapCloud BuildDrive(const Drive& drive, bool carving, MapBuildStats* stats, int threads = 2) {
   MapBuilderConfig config;  // the defaults
   config.carving.enabled = carving;
+  config.threads = threads;
   MapBuilder builder(config);
   AddAll(drive.scans, &builder);
   return builder.Build(PosesOf(drive.scans), stats);
@@ -320,6 +322,25 @@ TEST(MapBuilder, CarvingRemovesAMovingCarAndKeepsTheStreet) {
   for (const MapPoint& p : smeared.points) static_off += !Inside(p, swept);
   for (const MapPoint& p : carved.points) static_on += !Inside(p, swept);
   EXPECT_GE(static_on, 0.98 * static_off);
+}
+
+// The threads split the work, not the result: the same points (in another order) and counts.
+TEST(MapBuilder, ThreadsDoNotChangeTheMap) {
+  const Drive drive = DriveWithCar();
+  MapBuildStats one, two;
+  const MapCloud a = BuildDrive(drive, true, &one, 1);
+  const MapCloud b = BuildDrive(drive, true, &two, 2);
+  auto sorted = [](const MapCloud& m) {
+    std::vector<std::array<float, 4>> v;
+    for (const MapPoint& p : m.points) v.push_back({p.x, p.y, p.z, p.intensity});
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  ASSERT_GT(a.points.size(), 1000u);
+  EXPECT_TRUE(sorted(a) == sorted(b));
+  EXPECT_EQ(one.points_carved, two.points_carved);
+  EXPECT_EQ(one.carved_voxels, two.carved_voxels);
+  EXPECT_GT(two.points_carved, 0u);
 }
 
 TEST(MapBuilder, StoresScansDownsampledAndRangeLimited) {

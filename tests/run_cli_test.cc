@@ -1,5 +1,6 @@
-// `galio run`: a short drive of the block scene end to end (dataset, both estimators, raw GPS,
-// report, metrics, figures), and bad input that leaves no output folder.
+// `galio run`: a short drive of the block scene end to end (dataset, the full system, its
+// odometry as the LiDAR-inertial baseline, raw GPS, report, metrics, figures), and bad input
+// that leaves no output folder.
 #include <gtest/gtest.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -9,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "drivers/files/tum_io.h"
 #include "tests/cli_runner.h"
 
 namespace galio {
@@ -96,6 +98,26 @@ TEST_F(RunCli, ShortBlockDriveWritesReportMetricsAndFigures) {
 
   for (const fs::directory_entry& e : fs::directory_iterator(dir_)) {
     EXPECT_EQ(e.path().filename(), "run") << "left behind: " << e.path();  // no staging folder
+  }
+
+  // The LiDAR-inertial baseline is the full system's odometry, not a second run: that is only
+  // right while the GPS feeds nothing back into the estimator, so it must be exactly what
+  // `galio estimate --no-gps` gives on the same data.
+  const fs::path alone = dir_ / "no_gps";
+  const Result e = Galio("estimate " + (out / "dataset").string() + " --no-gps --no-map --out " +
+                         alone.string() + " --duration 15");
+  ASSERT_EQ(e.status, 0) << e.output;
+  // Equal up to the last printed digit: the two processes lay out their heaps differently,
+  // and Eigen's vectorised sums round by alignment, at about 1e-12.
+  const Trajectory baseline = ReadTum((out / "lidar_inertial" / "trajectory.tum").string());
+  const Trajectory without_gps = ReadTum((alone / "trajectory.tum").string());
+  ASSERT_EQ(baseline.size(), without_gps.size());
+  ASSERT_GT(baseline.size(), 100u);
+  for (size_t i = 0; i < baseline.size(); ++i) {
+    ASSERT_EQ(baseline[i].t, without_gps[i].t) << i;
+    const Eigen::Isometry3d d = baseline[i].T_world_body.inverse() * without_gps[i].T_world_body;
+    EXPECT_LT(d.translation().norm(), 1e-5) << "pose " << i;
+    EXPECT_LT(Eigen::AngleAxisd(d.rotation()).angle(), 1e-7) << "pose " << i;
   }
 }
 

@@ -47,6 +47,15 @@ double ReadNumber(const char* p, const Field& f) {
   return 0.0;
 }
 
+// Whether the header describes exactly the record WritePcd writes.
+bool IsOwnLayout(const std::vector<std::string>& names, const std::vector<int>& sizes,
+                 const std::vector<char>& types, const std::vector<int>& counts) {
+  return names == std::vector<std::string>{"x", "y", "z", "intensity", "ring", "time"} &&
+         sizes == std::vector<int>{4, 4, 4, 4, 2, 4} &&
+         types == std::vector<char>{'F', 'F', 'F', 'F', 'U', 'F'} &&
+         counts == std::vector<int>(6, 1);
+}
+
 }  // namespace
 
 void WritePcd(const std::string& path, const LidarScan& scan) {
@@ -142,21 +151,40 @@ LidarScan ReadPcd(const std::string& path) {
   if (static_cast<size_t>(in.gcount()) != buffer.size()) {
     Fail(path, "truncated: header promises " + std::to_string(points) + " points");
   }
-  auto get = [&](const char* rec, const char* name) {
-    const auto it = fields.find(name);
-    return it == fields.end() ? 0.0 : ReadNumber(rec + it->second.offset, it->second);
-  };
   LidarScan scan;
   scan.points.resize(points);
+  const Field* x = &fields.at("x");
+  const Field* y = &fields.at("y");
+  const Field* z = &fields.at("z");
+  if (stride == sizeof(PcdRecord) && IsOwnLayout(names, sizes, types, counts)) {
+    // The layout WritePcd writes (every dataset galio records): copy records, no per-field
+    // dispatch. Reading a drive's scans is otherwise a tenth of `galio estimate`'s time.
+    for (size_t i = 0; i < points; ++i) {
+      const PcdRecord r = ReadAs<PcdRecord>(buffer.data() + i * stride);
+      scan.points[i] = {r.x, r.y, r.z, r.intensity, r.ring, r.time};
+    }
+    return scan;
+  }
+  // Any other layout: fields looked up once, then read by offset and type per point.
+  auto optional_field = [&](const char* name) -> const Field* {
+    const auto it = fields.find(name);
+    return it == fields.end() ? nullptr : &it->second;
+  };
+  const Field* intensity = optional_field("intensity");
+  const Field* ring = optional_field("ring");
+  const Field* time = optional_field("time");
+  auto get = [](const char* rec, const Field* f) {
+    return f ? ReadNumber(rec + f->offset, *f) : 0.0;
+  };
   for (size_t i = 0; i < points; ++i) {
     const char* rec = buffer.data() + i * stride;
     LidarPoint& p = scan.points[i];
-    p.x = static_cast<float>(get(rec, "x"));
-    p.y = static_cast<float>(get(rec, "y"));
-    p.z = static_cast<float>(get(rec, "z"));
-    p.intensity = static_cast<float>(get(rec, "intensity"));
-    p.ring = static_cast<uint16_t>(get(rec, "ring"));
-    p.time = static_cast<float>(get(rec, "time"));
+    p.x = static_cast<float>(get(rec, x));
+    p.y = static_cast<float>(get(rec, y));
+    p.z = static_cast<float>(get(rec, z));
+    p.intensity = static_cast<float>(get(rec, intensity));
+    p.ring = static_cast<uint16_t>(get(rec, ring));
+    p.time = static_cast<float>(get(rec, time));
   }
   return scan;
 }

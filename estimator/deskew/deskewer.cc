@@ -64,28 +64,48 @@ ScanMotion ScanMotion::Static(const Eigen::Isometry3d& T_world_imu, double t_beg
   return m;
 }
 
-Eigen::Isometry3d ScanMotion::Pose(double t) const {
-  const int n = static_cast<int>(rotations_.size());
+void ScanMotion::Locate(double t, int* i, double* f) const {
+  const int n = num_samples();
   const double span = t_end_ - t_begin_;
   const double s = span > 0 ? Clamp((t - t_begin_) / span, 0.0, 1.0) * (n - 1) : 0.0;
-  const int i = std::min(n - 2, static_cast<int>(s));
-  const double f = s - i;
+  *i = std::min(n - 2, static_cast<int>(s));
+  *f = s - *i;
+}
+
+Eigen::Isometry3d ScanMotion::Sample(int i) const {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = rotations_[i].toRotationMatrix();
+  T.translation() = translations_[i];
+  return T;
+}
+
+Eigen::Isometry3d ScanMotion::Pose(double t) const {
+  int i;
+  double f;
+  Locate(t, &i, &f);
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = rotations_[i].slerp(f, rotations_[i + 1]).toRotationMatrix();
   T.translation() = (1.0 - f) * translations_[i] + f * translations_[i + 1];
   return T;
 }
 
-Eigen::Vector3d Deskewer::ToReference(const ScanMotion& motion, const Eigen::Isometry3d& T_ref_world,
-                                      const Eigen::Vector3f& p_lidar, double t) const {
-  return T_ref_world * (motion.Pose(t) * (T_imu_lidar_ * p_lidar.cast<double>()));
+ScanWarp::ScanWarp(const ScanMotion& motion, const Eigen::Isometry3d& T_imu_lidar, double t_ref)
+    : motion_(&motion) {
+  const Eigen::Isometry3d T_ref_world = motion.Pose(t_ref).inverse();
+  const int n = motion.num_samples();
+  T_ref_lidar_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    T_ref_lidar_[i] = (T_ref_world * motion.Sample(i) * T_imu_lidar).matrix().topRows<3>();
+  }
+  step_.resize(n);
+  for (int i = 0; i + 1 < n; ++i) step_[i] = T_ref_lidar_[i + 1] - T_ref_lidar_[i];
+  step_[n - 1].setZero();
 }
 
 void Deskewer::Apply(const ScanMotion& motion, double t_ref, LidarScan* scan) const {
-  const Eigen::Isometry3d T_ref_world = motion.Pose(t_ref).inverse();
+  const ScanWarp warp = Warp(motion, t_ref);
   for (LidarPoint& p : scan->points) {
-    const Eigen::Vector3d q =
-        ToReference(motion, T_ref_world, Eigen::Vector3f(p.x, p.y, p.z), scan->t_start + p.time);
+    const Eigen::Vector3d q = warp(Eigen::Vector3f(p.x, p.y, p.z), scan->t_start + p.time);
     p.x = static_cast<float>(q.x());
     p.y = static_cast<float>(q.y());
     p.z = static_cast<float>(q.z());

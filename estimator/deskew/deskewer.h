@@ -9,8 +9,10 @@
 //    accelerating motion, as in the paper's continuous-time mapping section.
 //  - constant_velocity: one body-frame twist for the whole revolution (LOAM's assumption).
 // Evaluating the spline per point would cost ~0.3 us; instead the motion is tabulated at
-// table_size instants over the revolution and interpolated per point (error far below a
-// millimetre at vehicle speeds), so de-skewing a whole revolution costs ~1 ms.
+// table_size instants over the revolution. ScanWarp turns the table into one affine map
+// (LiDAR at that instant -> IMU at the reference time) per instant and blends the two nearest
+// per point: no trigonometry per point, and the chord error of blending rotations 0.4 ms apart
+// is micrometres at 100 m even at 1 rad/s.
 #pragma once
 
 #include <string>
@@ -54,6 +56,12 @@ class ScanMotion {
   Eigen::Isometry3d Pose(double t) const;
   double t_begin() const { return t_begin_; }
   double t_end() const { return t_end_; }
+  // The tabulated instants: sample i is at t_begin + (t_end - t_begin) i / (num_samples - 1).
+  int num_samples() const { return static_cast<int>(rotations_.size()); }
+  Eigen::Isometry3d Sample(int i) const;
+  // Where t falls in the table: sample *i (<= num_samples - 2) and the fraction *f in [0, 1]
+  // towards sample *i + 1 (t clamped to the interval).
+  void Locate(double t, int* i, double* f) const;
 
  private:
   double t_begin_ = 0, t_end_ = 0;
@@ -61,14 +69,36 @@ class ScanMotion {
   std::vector<Eigen::Vector3d> translations_;
 };
 
+// One revolution's motion as a map from a LiDAR point and its firing time to the IMU frame
+// at the reference time t_ref.
+class ScanWarp {
+ public:
+  ScanWarp(const ScanMotion& motion, const Eigen::Isometry3d& T_imu_lidar, double t_ref);
+
+  // p_lidar fired at absolute time t [s], in the IMU frame at t_ref.
+  Eigen::Vector3d operator()(const Eigen::Vector3f& p_lidar, double t) const {
+    int i;
+    double f;
+    motion_->Locate(t, &i, &f);
+    const Eigen::Matrix<double, 3, 4> M = T_ref_lidar_[i] + f * step_[i];
+    return M.leftCols<3>() * p_lidar.cast<double>() + M.col(3);
+  }
+
+ private:
+  const ScanMotion* motion_;
+  std::vector<Eigen::Matrix<double, 3, 4>> T_ref_lidar_;  // per sample: [R | t]
+  std::vector<Eigen::Matrix<double, 3, 4>> step_;         // sample i + 1 minus sample i
+};
+
 // Maps LiDAR-frame points fired at scan.t_start + point.time into the IMU frame at t_ref.
 class Deskewer {
  public:
   Deskewer(const Eigen::Isometry3d& T_imu_lidar) : T_imu_lidar_(T_imu_lidar) {}
 
-  // One point: p_lidar fired at absolute time t.
-  Eigen::Vector3d ToReference(const ScanMotion& motion, const Eigen::Isometry3d& T_ref_world,
-                              const Eigen::Vector3f& p_lidar, double t) const;
+  // The map for single points; it refers to `motion`, which must outlive it.
+  ScanWarp Warp(const ScanMotion& motion, double t_ref) const {
+    return ScanWarp(motion, T_imu_lidar_, t_ref);
+  }
 
   // The whole scan, in place: x, y, z become IMU-frame coordinates at t_ref.
   void Apply(const ScanMotion& motion, double t_ref, LidarScan* scan) const;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cassert>
+#include <stdexcept>
+#include <string>
 
 #include "estimator/common/config_check.h"
 #include "estimator/mapping/voxel_traversal.h"
@@ -20,29 +22,37 @@ FreeSpaceCarver::FreeSpaceCarver(const CarvingConfig& config)
 }
 
 void FreeSpaceCarver::AddHits(const std::vector<Eigen::Vector3d>& points_world) {
-  assert(!rays_started_ && "FreeSpaceCarver: all AddHits calls must come before AddRays");
-  ++scan_;
+  assert(!rays_started_ && "FreeSpaceCarver: all AddHits calls must come before StartRays");
+  ++hit_scan_;
   for (size_t k = 0; k < points_world.size(); ++k) {
     if (k + kPrefetchAhead < points_world.size()) {
       voxels_.Prefetch(VoxelCoordinates(points_world[k + kPrefetchAhead], inv_voxel_size_));
     }
     Voxel& v = voxels_.FindOrInsert(VoxelCoordinates(points_world[k], inv_voxel_size_));
-    if (v.hit_scan != scan_) {
-      v.hit_scan = scan_;
+    if (v.hit_scan != hit_scan_) {
+      v.hit_scan = hit_scan_;
       ++v.hits;
     }
   }
 }
 
-void FreeSpaceCarver::AddRays(const Eigen::Vector3d& origin_world,
-                              const std::vector<Eigen::Vector3d>& points_world) {
+void FreeSpaceCarver::StartRays() {
   if (!rays_started_) BuildOccupancyBits();
   rays_started_ = true;
-  ++scan_;
+}
+
+void FreeSpaceCarver::AddRays(const Eigen::Vector3d& origin_world,
+                              const std::vector<Eigen::Vector3d>& points_world, int32_t scan,
+                              int lane) {
+  if (!rays_started_ || lane < 0 || lane >= kMaxLanes) {
+    throw std::logic_error("FreeSpaceCarver::AddRays: call StartRays first, with a lane in [0, " +
+                           std::to_string(kMaxLanes) + ")");
+  }
   // This scan's own endpoints first: a voxel it hits is not one it sees through.
-  scan_endpoints_.Clear();
+  VoxelHashMap<uint8_t>& endpoints = scan_endpoints_[lane];
+  endpoints.Clear();
   for (const Eigen::Vector3d& p : points_world) {
-    scan_endpoints_.FindOrInsert(VoxelCoordinates(p, inv_voxel_size_));
+    endpoints.FindOrInsert(VoxelCoordinates(p, inv_voxel_size_));
   }
   VoxelCoordinates(origin_world, inv_voxel_size_);  // throws for a bad origin
   // A ray crosses about four voxels per block, so the block's occupancy word is looked up once.
@@ -56,9 +66,9 @@ void FreeSpaceCarver::AddRays(const Eigen::Vector3d& origin_world,
     }
     if (!((word >> BitIn(ijk)) & 1)) return;
     Voxel* v = voxels_.Find(ijk);
-    if (!v || v->miss_scan == scan_ || scan_endpoints_.Find(ijk)) return;
-    v->miss_scan = scan_;
-    ++v->misses;
+    if (!v || v->miss_scan[lane] == scan || endpoints.Find(ijk)) return;
+    v->miss_scan[lane] = scan;
+    ++v->misses[lane];
   };
   const size_t stride = static_cast<size_t>(config_.ray_stride);
   for (size_t k = 0; k < points_world.size(); k += stride) {

@@ -17,9 +17,10 @@
 // meets the road at a grazing angle runs through the road's own voxels for a distance about
 // voxel size * range / sensor height before it lands, and would otherwise carve the road.
 //
-// Use: AddHits for every scan, then AddRays for every scan (with the same points), then
-// IsFree. Only voxels that hold a point are stored, so memory follows the map's surface, not
-// the volume the rays cross.
+// Use: AddHits for every scan, then StartRays, then AddRays for every scan (with the same
+// points), then IsFree. Only voxels that hold a point are stored, so memory follows the map's
+// surface, not the volume the rays cross. Tracing rays is most of the cost; it can run on
+// kMaxLanes threads at once, each lane with its own votes, summed when asked.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,6 +30,9 @@
 #include "estimator/mapping/voxel_hash_map.h"
 
 namespace galio {
+
+// Threads that may trace rays at once; each costs 8 bytes per voxel of the free-space grid.
+constexpr int kCarvingMaxThreads = 2;
 
 struct CarvingConfig {
   bool enabled = true;             // remove what scans see through
@@ -57,13 +61,19 @@ struct CarvingConfig {
 
 class FreeSpaceCarver {
  public:
+  static constexpr int kMaxLanes = kCarvingMaxThreads;
+
   explicit FreeSpaceCarver(const CarvingConfig& config);
 
   // Phase 1, once per scan: the scan's points in the world frame.
   void AddHits(const std::vector<Eigen::Vector3d>& points_world);
-  // Phase 2, once per scan: the same points and the sensor origin, in the world frame.
+  // Ends phase 1: the set of voxels is fixed from here on.
+  void StartRays();
+  // Phase 2, once per scan: the same points and the sensor origin, in the world frame, and
+  // the scan's number (distinct per scan). Calls with different lanes (0 .. kMaxLanes - 1)
+  // may run at the same time on different threads; calls in one lane must not.
   void AddRays(const Eigen::Vector3d& origin_world,
-               const std::vector<Eigen::Vector3d>& points_world);
+               const std::vector<Eigen::Vector3d>& points_world, int32_t scan, int lane = 0);
   // After phase 2: whether the voxel holding p is free (its points belong to a mover).
   bool IsFree(const Eigen::Vector3d& p_world) const;
   // The same for many points: (*is_free)[i] for points_world[i].
@@ -75,15 +85,19 @@ class FreeSpaceCarver {
   size_t MemoryBytes() const;
 
  private:
+  // Each lane writes only its own misses and miss_scan, so lanes never race.
   struct Voxel {
-    uint32_t hits = 0;       // scans with an endpoint here
-    uint32_t misses = 0;     // scans that passed through without one
-    int32_t hit_scan = -1;   // last AddHits scan with an endpoint here (count once a scan)
-    int32_t miss_scan = -1;  // last AddRays scan that passed through (count once a scan)
+    uint32_t hits = 0;                   // scans with an endpoint here
+    int32_t hit_scan = -1;               // last AddHits scan with one here (count once a scan)
+    uint32_t misses[kMaxLanes] = {};     // per lane: scans that passed through without one
+    int32_t miss_scan[kMaxLanes] = {-1, -1};  // per lane: last scan that passed through
   };
+  static_assert(kMaxLanes == 2, "Voxel::miss_scan's initialiser lists every lane");
   bool Free(const Voxel& v) const {
-    return static_cast<int64_t>(v.misses) >= config_.min_misses &&
-           v.misses > config_.miss_ratio * v.hits;
+    uint32_t misses = 0;
+    for (uint32_t m : v.misses) misses += m;
+    return static_cast<int64_t>(misses) >= config_.min_misses &&
+           misses > config_.miss_ratio * v.hits;
   }
 
   // Most voxels a ray crosses are empty. A bitmap answers "empty" for most of them from a few
@@ -105,14 +119,12 @@ class FreeSpaceCarver {
   CarvingConfig config_;
   double inv_voxel_size_;
   VoxelHashMap<Voxel> voxels_;
-  // AddRays' scratch: the voxels of the current scan's endpoints. Small, so it stays in cache
-  // (marking them in voxels_ instead would cost a miss per point).
-  VoxelHashMap<uint8_t> scan_endpoints_;
+  // AddRays' scratch per lane: the voxels of the current scan's endpoints. Small, so it stays
+  // in cache (marking them in voxels_ instead would cost a miss per point).
+  VoxelHashMap<uint8_t> scan_endpoints_[kMaxLanes];
   std::vector<uint64_t> bits_;
   int words_shift_ = 64;  // 64 - log2(bits_.size())
-  // Number of the current scan, counted on through both phases so that a phase-2 mark never
-  // equals one left over from phase 1.
-  int32_t scan_ = -1;
+  int32_t hit_scan_ = -1;  // number of the current AddHits scan
   bool rays_started_ = false;
 };
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <stdexcept>
 #include <string>
 
@@ -24,6 +26,30 @@ const MapBuilderConfig& Checked(const MapBuilderConfig& c) {
                       " must be below max_range_m " + std::to_string(c.max_range_m));
   }
   return c;
+}
+
+// f(lane) for lane = 0 .. threads - 1, lane 0 on this thread and the others on their own;
+// returns when all have, rethrowing the first exception any of them threw.
+template <class F>
+void RunLanes(int threads, const F& f) {
+  std::vector<std::future<void>> others;
+  for (int lane = 1; lane < threads; ++lane) {
+    others.push_back(std::async(std::launch::async, f, lane));
+  }
+  std::exception_ptr failure;
+  try {
+    f(0);
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  for (std::future<void>& other : others) {
+    try {
+      other.get();  // waits, so no thread outlives what f refers to
+    } catch (...) {
+      if (!failure) failure = std::current_exception();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
 }
 
 int16_t Quantize(double x) {
@@ -134,11 +160,19 @@ std::optional<FreeSpaceCarver> MapBuilder::Carve(const Poses& poses, MapBuildSta
     PlaceScan(scans_[i], *poses[i], &world);
     carver->AddHits(world);
   }
-  for (size_t i = 0; i < scans_.size(); ++i) {
-    if (!poses[i]) continue;
-    PlaceScan(scans_[i], *poses[i], &world);
-    carver->AddRays(*poses[i] * scans_[i].sensor_origin_body, world);
-  }
+  carver->StartRays();
+  // The rays, the costly part, on several threads: lane k takes every threads-th scan.
+  const int threads = config_.threads;
+  auto trace = [&](int lane) {
+    std::vector<Eigen::Vector3d> points;
+    for (size_t i = lane; i < scans_.size(); i += threads) {
+      if (!poses[i]) continue;
+      PlaceScan(scans_[i], *poses[i], &points);
+      carver->AddRays(*poses[i] * scans_[i].sensor_origin_body, points,
+                      static_cast<int32_t>(i), lane);
+    }
+  };
+  RunLanes(threads, trace);
   stats->carving_voxels = carver->num_voxels();
   stats->carved_voxels = carver->NumFreeVoxels();
   return carver;
@@ -150,45 +184,69 @@ MapCloud MapBuilder::Build(const PoseAt& T_world_imu_at, MapBuildStats* stats_ou
   const std::optional<FreeSpaceCarver> carver = Carve(poses, &stats);
 
   // What remains, one centroid per output voxel. Sums are kept relative to the voxel's corner
-  // in float: exact enough (micrometres) at half the memory of world-frame doubles.
+  // in float: exact enough (micrometres) at half the memory of world-frame doubles. Each lane
+  // owns the output voxels of every threads-th slab of kSlabVoxels along x, so the lanes fill
+  // disjoint tables at once; every lane adds a cell's points in scan order, so the sums do not
+  // depend on the number of threads.
   struct Cell {
     Eigen::Vector3f offset_sum = Eigen::Vector3f::Zero();
     float intensity_sum = 0;
     uint32_t n = 0;
   };
+  constexpr int kSlabShift = 4;  // slabs of 16 voxels
+  const int threads = config_.threads;
   const double voxel = config_.voxel_size_m;
   const double inv_voxel = 1.0 / voxel;
-  VoxelHashMap<Cell> cells;
-  std::vector<Eigen::Vector3d> world;
-  std::vector<float> intensities;
-  std::vector<uint8_t> is_free;
-  for (size_t i = 0; i < scans_.size(); ++i) {
-    if (!poses[i]) continue;
-    PlaceScan(scans_[i], *poses[i], &world, &intensities);
-    if (carver) carver->FindFree(world, &is_free);
-    for (size_t k = 0; k < world.size(); ++k) {
-      if (k + kPrefetchAhead < world.size()) {
-        cells.Prefetch(VoxelCoordinates(world[k + kPrefetchAhead], inv_voxel));
+  std::vector<VoxelHashMap<Cell>> cells(threads);
+  std::vector<size_t> carved(threads, 0);
+  auto accumulate = [&](int lane) {
+    std::vector<Eigen::Vector3d> world, mine;
+    std::vector<float> intensities, mine_intensity;
+    std::vector<Eigen::Vector3i> mine_ijk;
+    std::vector<uint8_t> is_free;
+    VoxelHashMap<Cell>& table = cells[lane];
+    for (size_t i = 0; i < scans_.size(); ++i) {
+      if (!poses[i]) continue;
+      PlaceScan(scans_[i], *poses[i], &world, &intensities);
+      mine.clear();
+      mine_intensity.clear();
+      mine_ijk.clear();
+      for (size_t k = 0; k < world.size(); ++k) {
+        const Eigen::Vector3i ijk = VoxelCoordinates(world[k], inv_voxel);
+        if (((ijk.x() >> kSlabShift) % threads + threads) % threads != lane) continue;
+        mine.push_back(world[k]);
+        mine_intensity.push_back(intensities[k]);
+        mine_ijk.push_back(ijk);
       }
-      if (carver && is_free[k]) {
-        ++stats.points_carved;
-        continue;
+      if (carver) carver->FindFree(mine, &is_free);
+      for (size_t k = 0; k < mine.size(); ++k) {
+        if (k + kPrefetchAhead < mine.size()) table.Prefetch(mine_ijk[k + kPrefetchAhead]);
+        if (carver && is_free[k]) {
+          ++carved[lane];
+          continue;
+        }
+        Cell& cell = table.FindOrInsert(mine_ijk[k]);
+        cell.offset_sum += (mine[k] - mine_ijk[k].cast<double>() * voxel).cast<float>();
+        cell.intensity_sum += mine_intensity[k];
+        ++cell.n;
       }
-      const Eigen::Vector3i ijk = VoxelCoordinates(world[k], inv_voxel);
-      Cell& cell = cells.FindOrInsert(ijk);
-      cell.offset_sum += (world[k] - ijk.cast<double>() * voxel).cast<float>();
-      cell.intensity_sum += intensities[k];
-      ++cell.n;
     }
-  }
+  };
+  RunLanes(threads, accumulate);
   MapCloud map;
-  map.points.reserve(cells.size());
-  cells.ForEach([&](const Eigen::Vector3i& ijk, const Cell& cell) {
-    const Eigen::Vector3d p =
-        ijk.cast<double>() * voxel + (cell.offset_sum / cell.n).cast<double>();
-    map.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
-                          static_cast<float>(p.z()), cell.intensity_sum / cell.n});
-  });
+  size_t total = 0;
+  for (const VoxelHashMap<Cell>& table : cells) total += table.size();
+  map.points.reserve(total);
+  for (int lane = 0; lane < threads; ++lane) {
+    stats.points_carved += carved[lane];
+    cells[lane].ForEach([&](const Eigen::Vector3i& ijk, const Cell& cell) {
+      const Eigen::Vector3d p =
+          ijk.cast<double>() * voxel + (cell.offset_sum / cell.n).cast<double>();
+      map.points.push_back({static_cast<float>(p.x()), static_cast<float>(p.y()),
+                            static_cast<float>(p.z()), cell.intensity_sum / cell.n});
+    });
+    cells[lane] = VoxelHashMap<Cell>();  // its memory back before the next lane's points grow
+  }
   stats.map_points = map.points.size();
   if (stats_out) *stats_out = stats;
   return map;

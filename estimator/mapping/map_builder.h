@@ -32,6 +32,7 @@ struct MapBuilderConfig {
   double scan_voxel_size_m = 0.15;  // each stored scan: one point per voxel, body frame [m]
   double min_range_m = 1.0;         // points nearer the sensor are dropped (own vehicle) [m]
   double max_range_m = 80.0;        // points farther are dropped (sparse, least accurate) [m]
+  int threads = 2;                  // threads Build uses (at most kCarvingMaxThreads) [-]
   CarvingConfig carving;
 
   template <class V>
@@ -41,6 +42,7 @@ struct MapBuilderConfig {
              "voxel edge of the per-scan downsampling before storage");
     v.Double("min_range_m", &min_range_m, "m", 0, 100, "drop points nearer the sensor");
     v.Double("max_range_m", &max_range_m, "m", 0.5, 120, "drop points farther from the sensor");
+    v.Int("threads", &threads, "", 1, kCarvingMaxThreads, "threads building the map");
     v.Group("carving", &carving);
   }
 };
