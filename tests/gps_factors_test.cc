@@ -2,6 +2,7 @@
 // against central differences through the pose manifold.
 #include <gtest/gtest.h>
 
+#include "estimator/factors/gps_displacement_factor.h"
 #include "estimator/factors/gps_position_factor.h"
 #include "estimator/factors/pose_manifold.h"
 #include "estimator/factors/relative_pose_factor.h"
@@ -40,6 +41,45 @@ TEST(GpsPositionFactor, JacobianMatchesCentralDifferences) {
   double x[7];
   PoseToArray(Pose({2, 1, 0.5}, {0.3, -0.5, 2.0}), x);
   test::ExpectPoseJacobiansMatch(f, {x});
+}
+
+TEST(GpsDisplacementFactor, ZeroAtTheAntennasMotionAndBlindToHeight) {
+  const Eigen::Isometry3d Ta = Pose({10, -4, 1}, {0.02, -0.01, 0.3});
+  const Eigen::Isometry3d Tb = Pose({15.5, -2, 1.4}, {0.01, 0.02, 0.9});
+  const Eigen::Vector3d la(0.3, -0.1, 0.8), lb(0.35, -0.1, 0.8);
+  const Eigen::Vector2d d = (Tb * lb - Ta * la).head<2>();
+  GpsDisplacementFactor f(d, la, lb, Eigen::Matrix2d::Identity() * 10);
+  double xa[7], xb[7];
+  PoseToArray(Ta, xa);
+  PoseToArray(Tb, xb);
+  const double* p[] = {xa, xb};
+  double r[2];
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  EXPECT_LT(Eigen::Map<Eigen::Vector2d>(r).norm(), 1e-12);
+  // A common shift changes nothing (only the motion is measured); a climb neither.
+  Eigen::Isometry3d Ta2 = Ta, Tb2 = Tb;
+  Ta2.translation() += Eigen::Vector3d(100, -50, 3);
+  Tb2.translation() += Eigen::Vector3d(100, -50, 7);
+  PoseToArray(Ta2, xa);
+  PoseToArray(Tb2, xb);
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  EXPECT_LT(Eigen::Map<Eigen::Vector2d>(r).norm(), 1e-9);
+  // 10 cm too far east is one sigma of 1 / 10 m.
+  Tb2.translation().x() += 0.1;
+  PoseToArray(Tb2, xb);
+  ASSERT_TRUE(f.Evaluate(p, r, nullptr));
+  EXPECT_NEAR(r[0], 1.0, 1e-9);
+  EXPECT_NEAR(r[1], 0.0, 1e-9);
+}
+
+TEST(GpsDisplacementFactor, JacobiansMatchCentralDifferences) {
+  Eigen::Matrix2d A = Eigen::Matrix2d::Random();
+  GpsDisplacementFactor f({5.2, 1.1}, {0.4, 0.2, 1.1}, {-0.3, 0.1, 0.9},
+                          A * A.transpose() + Eigen::Matrix2d::Identity());
+  double xa[7], xb[7];
+  PoseToArray(Pose({2, 1, 0.5}, {0.3, -0.5, 2.0}), xa);
+  PoseToArray(Pose({7, 2.5, 0.7}, {0.2, -0.4, 2.3}), xb);
+  test::ExpectPoseJacobiansMatch(f, {xa, xb});
 }
 
 TEST(RelativePoseFactor, ZeroAtTheMeasuredMotionAndInvariantToAGlobalTransform) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "estimator/gnss/gps_pose_graph.h"
@@ -88,6 +89,8 @@ TEST(GpsPoseGraph, AlignsRejectsAJumpAndBeatsOdometryAndRawFixes) {
   const Drive d = MakeDrive(240);
   const Eigen::Vector3d lever(0, 0, 0.3);
   GpsFusionConfig config;
+  // The fixes' noise here is white, each fix independent of the others: full information.
+  config.fix_information_scale = 1.0;
   // This odometry drifts far more than the LiDAR-inertial one (0.002 deg per revolution):
   // the graph is told so.
   config.odometry_rotation_sigma_deg = 0.005;
@@ -140,6 +143,99 @@ TEST(GpsPoseGraph, AlignsRejectsAJumpAndBeatsOdometryAndRawFixes) {
   EXPECT_LT(fused_error, 0.5 * odom_error);
   EXPECT_LT(fused_error, 1.5);
   EXPECT_GE(graph.rejected(), 1);
+}
+
+// A stadium of two 200 m straights and two half circles of 50 m radius driven at 5 m/s, poses
+// at 10 Hz: smooth, as a vehicle drives (Loop's corners turn on the spot).
+std::vector<StampedPose> Stadium(double duration_s) {
+  std::vector<StampedPose> out;
+  const double r = 50.0, straight = 200.0, speed = 5.0;
+  const double half = M_PI * r, perimeter = 2 * straight + 2 * half;
+  for (double t = 0; t <= duration_s + 1e-9; t += 0.1) {
+    double s = std::fmod(speed * t, perimeter);
+    Eigen::Vector2d p;
+    double heading;
+    if (s < straight) {
+      p << s, 0;
+      heading = 0;
+    } else if ((s -= straight) < half) {
+      const double a = s / r;
+      p << straight + r * std::sin(a), r - r * std::cos(a);
+      heading = a;
+    } else if ((s -= half) < straight) {
+      p << straight - s, 2 * r;
+      heading = M_PI;
+    } else {
+      const double a = (s - straight) / r;
+      p << -r * std::sin(a), r + r * std::cos(a);
+      heading = M_PI + a;
+    }
+    Eigen::Isometry3d T = Yaw(heading, Eigen::Vector3d(p.x(), p.y(), 1.5));
+    out.push_back({t, T});
+  }
+  return out;
+}
+
+// Where the registration is degenerate along the road the odometry loses distance: here a
+// fifth of it for a minute (60 m). The fixes wander together by 2 m (correlated, as a
+// low-cost receiver's do), so positions alone can only pull the trajectory to within their
+// wander; the Doppler velocities hold the distance driven.
+double SlipError(bool with_velocities) {
+  const std::vector<StampedPose> truth = Stadium(240);
+  const Eigen::Vector3d lever(0, 0, 0.3);
+  GpsFusionConfig config;
+  GpsPoseGraph graph(config, lever);
+  graph.SetStartHeight(1.5);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  Eigen::Isometry3d T_odom = truth.front().T_world_body;
+  const Eigen::Vector2d bias(1.5, -1.2);  // the receiver's slow wander over this drive [m]
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const double t = truth[i].t;
+    const bool slipping = t > 100 && t <= 160;
+    if (i > 0) {
+      Eigen::Isometry3d step = truth[i - 1].T_world_body.inverse() * truth[i].T_world_body;
+      if (slipping) step.translation() *= 0.8;
+      T_odom = T_odom * step;
+    }
+    graph.AddOdometry(t, T_odom,
+                      slipping ? GpsPoseGraph::StepQuality::kDegenerate
+                               : GpsPoseGraph::StepQuality::kTracking);
+    if (i % 10 != 0) continue;
+    GpsMeasurement m;
+    m.t = t;
+    const Eigen::Vector3d antenna = truth[i].T_world_body * lever;
+    m.p_enu = antenna + Eigen::Vector3d(bias.x() + 0.3 * unit(rng), bias.y() + 0.3 * unit(rng),
+                                        3 * unit(rng));
+    m.sigma_m << 1.8, 1.8, 4.5;
+    if (with_velocities && i > 0 && i + 1 < truth.size()) {
+      const Eigen::Vector3d v = (truth[i + 1].T_world_body.translation() -
+                                 truth[i - 1].T_world_body.translation()) / 0.2;
+      m.v_enu = Eigen::Vector2d(v.x() + 0.05 * unit(rng), v.y() + 0.05 * unit(rng));
+      m.v_sigma_mps = 0.1;
+    }
+    graph.AddFix(m);
+  }
+  EXPECT_TRUE(graph.aligned());
+  graph.Finish();
+  const Trajectory fused = graph.Poses();
+  // The shape error: position error less the receiver's common wander.
+  double error = 0;
+  for (size_t i = 0; i < fused.size(); ++i) {
+    const Eigen::Vector3d d = fused[i].T_world_body.translation() - truth[i].T_world_body.translation();
+    error += (d.head<2>() - bias).norm();
+  }
+  return error / fused.size();
+}
+
+TEST(GpsPoseGraph, VelocitiesHoldTheDistanceWhereTheOdometrySlips) {
+  const double without = SlipError(false), with = SlipError(true);
+  std::printf("shape error: %.2f m from positions alone, %.2f m with velocities\n", without, with);
+  // The fixes' weight is scaled for their correlation (fix_information_scale), so what is
+  // left of the 60 m slip with positions alone is metres; the velocities take a third off it
+  // and keep the trajectory within a metre of the receiver's own wander.
+  EXPECT_LT(with, 1.0);
+  EXPECT_LT(with, 0.75 * without);
 }
 
 TEST(GpsPoseGraph, BeforeAlignmentPosesStayInTheOdometryFrame) {

@@ -20,6 +20,14 @@ std::optional<GpsMeasurement> ToMeasurement(const GnssFix& fix, const LocalEnu& 
   const double vdop = fix.vdop > 0 && fix.vdop < 99 ? fix.vdop : config.vdop_over_hdop * fix.hdop;
   const double vertical = std::max(config.min_sigma_m, vdop * config.uere_m);
   m.sigma_m << horizontal, horizontal, vertical;
+  // Course is clockwise from true north; within the ENU frame's few kilometres, true north and
+  // the frame's north differ by well under a milliradian.
+  if (config.velocity_sigma_mps > 0 && std::isfinite(fix.speed_mps) &&
+      std::isfinite(fix.course_deg) && fix.speed_mps >= config.min_course_speed_mps) {
+    const double c = fix.course_deg * M_PI / 180.0;
+    m.v_enu = Eigen::Vector2d(fix.speed_mps * std::sin(c), fix.speed_mps * std::cos(c));
+    m.v_sigma_mps = config.velocity_sigma_mps;
+  }
   return m;
 }
 

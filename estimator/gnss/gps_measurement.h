@@ -20,6 +20,10 @@ struct GpsNoiseConfig {
   double min_sigma_m = 0.5;         // no fix is trusted more than this per axis [m]
   int min_satellites = 5;           // fewer: the fix is not used [-]
   double max_hdop = 5.0;            // larger: the fix is not used [-]
+  // The velocity over ground (Doppler; NMEA RMC speed and course). The NEO-M8N data sheet
+  // gives 0.05 m/s; taken at twice that, for the reflections the receiver cannot tell.
+  double velocity_sigma_mps = 0.1;  // per horizontal axis; 0: velocities not used [m/s]
+  double min_course_speed_mps = 1.0;  // slower: the course is noise, the velocity not used [m/s]
 
   template <class V>
   void VisitParams(V& v) {
@@ -29,6 +33,10 @@ struct GpsNoiseConfig {
     v.Double("min_sigma_m", &min_sigma_m, "m", 0.001, 100, "floor of a fix's sigma per axis");
     v.Int("min_satellites", &min_satellites, "", 3, 64, "fixes with fewer satellites are dropped");
     v.Double("max_hdop", &max_hdop, "", 0.1, 100, "fixes with a larger HDOP are dropped");
+    v.Double("velocity_sigma_mps", &velocity_sigma_mps, "m/s", 0, 10,
+             "sigma of the Doppler velocity over ground per axis (0: not used)");
+    v.Double("min_course_speed_mps", &min_course_speed_mps, "m/s", 0, 100,
+             "below this speed the course, so the velocity, is not used");
   }
 };
 
@@ -36,6 +44,10 @@ struct GpsMeasurement {
   double t = 0;                                          // [s] dataset clock
   Eigen::Vector3d p_enu = Eigen::Vector3d::Zero();       // antenna [m]
   Eigen::Vector3d sigma_m = Eigen::Vector3d::Ones();     // east, north, up [m]
+  // The horizontal velocity over ground (east, north) and its sigma per axis, when the
+  // receiver reported speed and course and velocities are used.
+  std::optional<Eigen::Vector2d> v_enu;  // [m/s]
+  double v_sigma_mps = 0;
 };
 
 // nullopt for fixes without a position or below the quality thresholds.

@@ -8,6 +8,7 @@
 
 #include "estimator/common/config_check.h"
 #include "estimator/evaluation/trajectory_metrics.h"
+#include "estimator/factors/gps_displacement_factor.h"
 #include "estimator/factors/gps_position_factor.h"
 #include "estimator/factors/pose_manifold.h"
 #include "estimator/factors/pose_prior_factor.h"
@@ -108,10 +109,15 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   const Eigen::Vector3d var = fix.sigma_m.cwiseAbs2().array() + sigma_pred * sigma_pred;
   const Eigen::Vector3d nu = fix.p_enu - predicted;
   rec.chi2 = (nu.cwiseAbs2().array() / var.array()).head(config_.use_height ? 3 : 2).sum();
+  const double t_from = nodes_.back()->t - config_.horizon_s;
   if (recovery_left_ == 0 && rec.chi2 > config_.gate_chi2 &&
       ++rejections_in_a_row_ < config_.recovery_rejections) {
     rec.verdict = FixVerdict::kRejected;
     ++rejected_;
+    // Its velocity still tells how far the antenna went since the previous fix.
+    if (HasVelocityPair(fixes_.size() - 1)) {
+      Optimize(FirstNodeAtOrAfter(t_from), config_.max_iterations);
+    }
     return rec.verdict;
   }
   if (rejections_in_a_row_ >= config_.recovery_rejections) recovery_left_ = config_.recovery_fixes;
@@ -130,7 +136,6 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   rec.verdict = FixVerdict::kAccepted;
   ++accepted_;
   travelled_at_last_fix_m_ = travelled_m_;
-  const double t_from = nodes_.back()->t - config_.horizon_s;
   Optimize(FirstNodeAtOrAfter(t_from), config_.max_iterations);
   return rec.verdict;
 }
@@ -223,10 +228,29 @@ void GpsPoseGraph::Optimize(size_t first_free, int iterations) {
     if (fixes_[k].verdict != FixVerdict::kAccepted) continue;
     const Attachment& a = attachments_[k];
     if (a.node < first_free) continue;
-    Eigen::Matrix3d S = fixes_[k].measurement.sigma_m.cwiseInverse().asDiagonal();
+    Eigen::Matrix3d S = std::sqrt(config_.fix_information_scale) *
+                        fixes_[k].measurement.sigma_m.cwiseInverse().asDiagonal();
     if (!config_.use_height) S(2, 2) = 0.0;
     problem.AddResidualBlock(GpsPositionFactor::Create(fixes_[k].measurement.p_enu, a.lever_arm, S),
                              new ceres::CauchyLoss(config_.loss_scale), nodes_[a.node]->x);
+    ++n_fixes;
+  }
+  // Displacements from the velocities of consecutive fixes (k - 1, k), both in the problem.
+  for (size_t k = 1; k < fixes_.size(); ++k) {
+    if (!HasVelocityPair(k)) continue;
+    const Attachment& a = attachments_[k - 1];
+    const Attachment& b = attachments_[k];
+    if (a.node < first || a.node == b.node) continue;
+    const GpsMeasurement& ma = fixes_[k - 1].measurement;
+    const GpsMeasurement& mb = fixes_[k].measurement;
+    const double dt = mb.t - ma.t;
+    const double sigma = std::sqrt(0.25 * dt * dt *
+                                       (ma.v_sigma_mps * ma.v_sigma_mps + mb.v_sigma_mps * mb.v_sigma_mps) +
+                                   config_.velocity_model_sigma_m * config_.velocity_model_sigma_m);
+    problem.AddResidualBlock(
+        GpsDisplacementFactor::Create(0.5 * dt * (*ma.v_enu + *mb.v_enu), a.lever_arm, b.lever_arm,
+                                      Eigen::Matrix2d::Identity() / sigma),
+        new ceres::CauchyLoss(config_.loss_scale), nodes_[a.node]->x, nodes_[b.node]->x);
     ++n_fixes;
   }
   if (n_fixes == 0) return;
@@ -237,6 +261,16 @@ void GpsPoseGraph::Optimize(size_t first_free, int iterations) {
   options.logging_type = ceres::SILENT;
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
+}
+
+bool GpsPoseGraph::HasVelocityPair(size_t k) const {
+  if (k == 0 || k >= fixes_.size()) return false;
+  auto joined = [](FixVerdict v) { return v == FixVerdict::kAccepted || v == FixVerdict::kRejected; };
+  const FixRecord& a = fixes_[k - 1];
+  const FixRecord& b = fixes_[k];
+  const double dt = b.measurement.t - a.measurement.t;
+  return joined(a.verdict) && joined(b.verdict) && a.measurement.v_enu && b.measurement.v_enu &&
+         dt > 0 && dt <= config_.max_velocity_gap_s;
 }
 
 void GpsPoseGraph::TransformOdometry(const Eigen::Isometry3d& T) {

@@ -13,6 +13,11 @@
 //    poses, older ones held.
 //  - A long run of rejections means the prediction is what is wrong (after a long outage):
 //    the graph then accepts the fixes again (recovery).
+//  - The fixes' Doppler velocities constrain the antenna's displacement between consecutive
+//    fixes (gps_displacement_factor.h), rejected positions included: the positions wander by
+//    metres, the velocities do not, so they hold the trajectory's speed and course where the
+//    odometry slips along a featureless road. A fix with a velocity re-optimises the graph
+//    even when its position is rejected, so the gate's prediction follows.
 //  - Finish() optimises the whole drive once more: the poses the map is built from.
 // A fix at time t is attached to the first pose at or after t, with the odometry's motion
 // between the two folded into the lever arm.
@@ -42,8 +47,11 @@ struct GpsFusionConfig {
   // A revolution whose registration was rejected is IMU dead reckoning only, one whose
   // registration was degenerate is partly: their steps get these multiples of the sigmas, so
   // the fixes can bend the trajectory where the odometry was weak.
-  double degenerate_sigma_scale = 3.0;  // [-]
-  double failed_sigma_scale = 30.0;     // [-]
+  // Measured on the harbor: where the registration is degenerate along the road the odometry
+  // loses up to a fifth of the distance driven, which only sigmas this large let the fixes'
+  // velocities correct.
+  double degenerate_sigma_scale = 30.0;  // [-]
+  double failed_sigma_scale = 100.0;     // [-]
   // Heights of a low-cost receiver near buildings are poor (reflections from the low
   // satellites push the fix up by metres to tens of metres), so by default the fixes
   // constrain the horizontal position only and the height comes from the odometry, placed by
@@ -60,6 +68,18 @@ struct GpsFusionConfig {
   int recovery_fixes = 5;        // then take fixes ungated until this many pass the gate [-]
   double recovery_sigma_scale = 1000.0;  // odometry sigma multiple since the last good fix [-]
   double loss_scale = 3.0;       // Cauchy loss of a fix, in sigmas [-]
+  // A low-cost receiver's position errors are correlated over minutes, so a minute of fixes
+  // carries far less than sixty independent fixes' information; fused as independent, they
+  // bend the trajectory along their slow wander. Their information in the optimisation is
+  // scaled by this (the gate keeps each fix's own sigma).
+  // 0.01: the simulated NEO-M8N's errors have a 300 s correlation time, so a few hundred
+  // fixes carry about what a few independent ones would.
+  double fix_information_scale = 0.01;  // (0, 1] [-]
+  // Consecutive fixes with velocities (gps_displacement_factor.h): the antenna's displacement
+  // between them is the trapezoid of the two velocities, whose own error in turns and under
+  // jerk is this per axis; pairs further apart are not used.
+  double velocity_model_sigma_m = 0.1;  // [m]
+  double max_velocity_gap_s = 1.5;      // [s]
   double horizon_s = 30.0;       // poses re-optimised by each accepted fix [s]
   int max_iterations = 5;        // per accepted fix [-]
   int final_iterations = 30;     // Finish() [-]
@@ -101,6 +121,12 @@ struct GpsFusionConfig {
     v.Double("recovery_sigma_scale", &recovery_sigma_scale, "", 1, 1e9,
              "in a recovery, odometry sigma multiple of the steps since the last accepted fix");
     v.Double("loss_scale", &loss_scale, "", 0.1, 100, "Cauchy loss scale of a fix, in sigmas");
+    v.Double("fix_information_scale", &fix_information_scale, "", 1e-6, 1,
+             "scale of a fix position's information in the optimisation (correlated errors)");
+    v.Double("velocity_model_sigma_m", &velocity_model_sigma_m, "m", 0.001, 100,
+             "error of the displacement integrated from two fixes' velocities, per axis");
+    v.Double("max_velocity_gap_s", &max_velocity_gap_s, "s", 0.01, 100,
+             "fixes further apart give no displacement constraint");
     v.Double("horizon_s", &horizon_s, "s", 0.1, 1e6, "poses re-optimised by each accepted fix");
     v.Int("max_iterations", &max_iterations, "", 1, 1000, "solver iterations per accepted fix");
     v.Int("final_iterations", &final_iterations, "", 1, 10000,
@@ -158,6 +184,8 @@ class GpsPoseGraph {
   Attachment Attach(double t) const;
   void TryAlign();
   void Optimize(size_t first_free, int iterations);
+  // Fix k's position (accepted) or velocity (accepted or rejected) joins the graph.
+  bool HasVelocityPair(size_t k) const;
   Eigen::Isometry3d NodePose(size_t i) const;
 
   GpsFusionConfig config_;
