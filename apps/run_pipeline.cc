@@ -100,7 +100,8 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
                            ? GpsPoseGraph::StepQuality::kFailed
                        : e->status == EstimatorStatus::kDegenerate
                            ? GpsPoseGraph::StepQuality::kDegenerate
-                           : GpsPoseGraph::StepQuality::kTracking);
+                           : GpsPoseGraph::StepQuality::kTracking,
+                       e->degenerate_translation_body);
     while (!pending_fixes_.empty() && pending_fixes_.front().t <= e->t) {
       graph_.AddFix(pending_fixes_.front());
       pending_fixes_.pop_front();

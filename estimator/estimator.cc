@@ -189,6 +189,11 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   out.status = !accepted                   ? EstimatorStatus::kRegistrationFailed
                : reg.degeneracy.degenerate ? EstimatorStatus::kDegenerate
                                            : EstimatorStatus::kTracking;
+  if (accepted && reg.degeneracy.degenerate) {
+    for (const Eigen::Vector3d& u : reg.degeneracy.degenerate_translation) {
+      out.degenerate_translation_body.push_back(state_.T_world_imu.rotation().transpose() * u);
+    }
+  }
   out.edges = static_cast<int>(registration_set.edges.size());
   out.surfaces = static_cast<int>(registration_set.surfaces.size());
   out.ground = static_cast<int>(registration_set.ground.size());

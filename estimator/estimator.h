@@ -35,6 +35,9 @@ struct ScanEstimate {
   bool static_start = false;       // initialised from a static IMU window
   int edges = 0, surfaces = 0, ground = 0;  // features used
   int correspondences = 0;
+  // For a degenerate registration: the directions it could not fix the position along, unit
+  // vectors in the IMU/body frame at t (a featureless road: along the road).
+  std::vector<Eigen::Vector3d> degenerate_translation_body;
   double frontend_ms = 0, registration_ms = 0, window_ms = 0, total_ms = 0;
   double relevelled_deg = 0;  // the frame was turned this much to re-level it with gravity
   // Set when it was: x_new = frame_change * x_old. Earlier outputs move by it too, so the whole

@@ -180,7 +180,7 @@ std::vector<StampedPose> Stadium(double duration_s) {
 // fifth of it for a minute (60 m). The fixes wander together by 2 m (correlated, as a
 // low-cost receiver's do), so positions alone can only pull the trajectory to within their
 // wander; the Doppler velocities hold the distance driven.
-double SlipError(bool with_velocities) {
+double SlipError(bool with_velocities, bool with_directions = false) {
   const std::vector<StampedPose> truth = Stadium(240);
   const Eigen::Vector3d lever(0, 0, 0.3);
   GpsFusionConfig config;
@@ -198,9 +198,14 @@ double SlipError(bool with_velocities) {
       if (slipping) step.translation() *= 0.8;
       T_odom = T_odom * step;
     }
+    // The registration along the road is what slips: forward in the IMU frame.
+    const std::vector<Eigen::Vector3d> along =
+        slipping && with_directions ? std::vector<Eigen::Vector3d>{Eigen::Vector3d::UnitX()}
+                                    : std::vector<Eigen::Vector3d>{};
     graph.AddOdometry(t, T_odom,
                       slipping ? GpsPoseGraph::StepQuality::kDegenerate
-                               : GpsPoseGraph::StepQuality::kTracking);
+                               : GpsPoseGraph::StepQuality::kTracking,
+                      along);
     if (i % 10 != 0) continue;
     GpsMeasurement m;
     m.t = t;
@@ -230,12 +235,64 @@ double SlipError(bool with_velocities) {
 
 TEST(GpsPoseGraph, VelocitiesHoldTheDistanceWhereTheOdometrySlips) {
   const double without = SlipError(false), with = SlipError(true);
-  std::printf("shape error: %.2f m from positions alone, %.2f m with velocities\n", without, with);
+  const double directions = SlipError(true, true);
+  std::printf("shape error: %.2f m from positions alone, %.2f m with velocities, %.2f m when "
+              "the odometry also says along which direction it is weak\n",
+              without, with, directions);
+  EXPECT_LT(directions, 0.5 * with);
   // The fixes' weight is scaled for their correlation (fix_information_scale), so what is
   // left of the 60 m slip with positions alone is metres; the velocities take a third off it
   // and keep the trajectory within a metre of the receiver's own wander.
   EXPECT_LT(with, 1.0);
   EXPECT_LT(with, 0.75 * without);
+}
+
+// The estimator re-levels its frame about the current position once it finds the frame
+// tilted: every pose so far is turned, so the first pose moves in the odometry frame. Its ENU
+// height is what is known (the start on the road), and the graph keeps it there.
+TEST(GpsPoseGraph, ReLevellingKeepsTheStartHeight) {
+  const std::vector<StampedPose> truth = Stadium(120);  // level, IMU 1.5 m above the road
+  const size_t turn_at = 600;                            // 60 s, 255 m from the start
+  const Eigen::Vector3d start = truth.front().T_world_body.translation();
+  const Eigen::Vector3d here = truth[turn_at - 1].T_world_body.translation();
+  const Eigen::Vector3d axis = Eigen::Vector3d(start.y() - here.y(), here.x() - start.x(), 0).normalized();
+  auto about = [](const Eigen::Vector3d& point, const Eigen::Vector3d& axis, double deg) {
+    Eigen::Isometry3d R = Eigen::Isometry3d::Identity();
+    R.linear() = Eigen::AngleAxisd(deg * M_PI / 180, axis).toRotationMatrix();
+    return Eigen::Isometry3d(Eigen::Translation3d(point) * R * Eigen::Translation3d(-point));
+  };
+  // The odometry frame starts tilted by 0.5 deg (its gravity estimate is off) ...
+  Eigen::Isometry3d frame = about(start, axis, -0.5);
+  GpsFusionConfig config;
+  GpsPoseGraph graph(config, Eigen::Vector3d(0, 0, 0.3));
+  graph.SetStartHeight(1.5);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  for (size_t i = 0; i < truth.size(); ++i) {
+    if (i == turn_at) {  // ... and is re-levelled about the current position
+      const Eigen::Isometry3d turn = about((frame * truth[i - 1].T_world_body).translation(),
+                                           frame.linear() * axis, 0.5);
+      graph.TransformOdometry(turn);
+      frame = turn * frame;
+    }
+    graph.AddOdometry(truth[i].t, frame * truth[i].T_world_body);
+    if (i % 10 != 0) continue;
+    GpsMeasurement m;
+    m.t = truth[i].t;
+    m.p_enu = truth[i].T_world_body * Eigen::Vector3d(0, 0, 0.3) +
+              Eigen::Vector3d(0.5 * unit(rng), 0.5 * unit(rng), 0);
+    m.sigma_m << 1.0, 1.0, 3.0;
+    graph.AddFix(m);
+  }
+  ASSERT_TRUE(graph.aligned());
+  graph.Finish();
+  // Level now, but the first pose sits 255 m x 0.5 deg = 2.2 m off its start height.
+  EXPECT_GT(std::abs((frame * truth.front().T_world_body).translation().z() - 1.5), 2.0);
+  double worst = 0;
+  for (const StampedPose& p : graph.Poses()) {
+    worst = std::max(worst, std::abs(p.T_world_body.translation().z() - 1.5));
+  }
+  EXPECT_LT(worst, 0.05);
 }
 
 TEST(GpsPoseGraph, BeforeAlignmentPosesStayInTheOdometryFrame) {

@@ -21,6 +21,7 @@ struct GpsPoseGraph::Node {
   Eigen::Isometry3d T_odom_imu;
   double x[kPoseSize];  // the estimate: T_enu_imu once aligned
   double sigma_scale = 1;  // of the odometry step into this node
+  std::vector<Eigen::Vector3d> degenerate_body;  // its weak directions (IMU frame here)
 };
 
 const char* FixVerdictName(FixVerdict v) {
@@ -43,7 +44,8 @@ GpsPoseGraph::~GpsPoseGraph() = default;
 Eigen::Isometry3d GpsPoseGraph::NodePose(size_t i) const { return PoseFromArray(nodes_[i]->x); }
 
 Eigen::Isometry3d GpsPoseGraph::AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu,
-                                            StepQuality quality) {
+                                            StepQuality quality,
+                                            const std::vector<Eigen::Vector3d>& degenerate_body) {
   if (!nodes_.empty() && t <= nodes_.back()->t) {
     throw std::invalid_argument("GpsPoseGraph: odometry times must increase");
   }
@@ -53,6 +55,9 @@ Eigen::Isometry3d GpsPoseGraph::AddOdometry(double t, const Eigen::Isometry3d& T
   node->sigma_scale = quality == StepQuality::kFailed       ? config_.failed_sigma_scale
                       : quality == StepQuality::kDegenerate ? config_.degenerate_sigma_scale
                                                             : 1.0;
+  if (quality == StepQuality::kDegenerate) {
+    for (const Eigen::Vector3d& u : degenerate_body) node->degenerate_body.push_back(u.normalized());
+  }
   if (nodes_.empty()) {
     PoseToArray(T_odom_imu, node->x);
   } else {
@@ -181,8 +186,9 @@ void GpsPoseGraph::TryAlign() {
     dz += w * (inliers[i].p_enu.z() - (al->T_enu_odom.linear() * inliers[i].p_odom).z());
     wz += w;
   }
-  al->T_enu_odom.translation().z() = config_.use_height ? dz / wz : start_height_m_;
+  al->T_enu_odom.translation().z() = dz / wz;
   alignment_ = al;
+  if (!config_.use_height) AnchorStartHeight();
   for (auto& n : nodes_) PoseToArray(al->T_enu_odom * n->T_odom_imu, n->x);
   for (size_t k : inlier_index) {
     fixes_[k].verdict = FixVerdict::kAccepted;
@@ -208,10 +214,18 @@ void GpsPoseGraph::Optimize(size_t first_free, int iterations) {
     const double k = nodes_[i]->sigma_scale;
     const double t_sigma = k * (config_.odometry_translation_sigma_m +
                                 config_.odometry_translation_sigma_per_m * step.translation().norm());
-    Eigen::Matrix<double, 6, 1> s;
-    s << Eigen::Vector3d::Constant(1.0 / t_sigma), Eigen::Vector3d::Constant(1.0 / (k * r_sigma));
-    problem.AddResidualBlock(RelativePoseFactor::Create(step, s.asDiagonal()), nullptr,
-                             nodes_[i - 1]->x, nodes_[i]->x);
+    Eigen::Matrix<double, 6, 6> S = Eigen::Matrix<double, 6, 6>::Zero();
+    S.topLeftCorner<3, 3>() = Eigen::Matrix3d::Identity() / t_sigma;
+    S.bottomRightCorner<3, 3>() = Eigen::Matrix3d::Identity() / (k * r_sigma);
+    // The translation residual is in node i - 1's frame; the weak directions are node i's.
+    // The step's recovery scale, when larger, still wins.
+    const double along = std::max(config_.degenerate_direction_sigma_m, t_sigma);
+    for (const Eigen::Vector3d& u_i : nodes_[i]->degenerate_body) {
+      const Eigen::Vector3d u = step.rotation() * u_i;
+      S.topLeftCorner<3, 3>() += (1.0 / along - 1.0 / t_sigma) * u * u.transpose();
+    }
+    problem.AddResidualBlock(RelativePoseFactor::Create(step, S), nullptr, nodes_[i - 1]->x,
+                             nodes_[i]->x);
   }
   if (!config_.use_height && alignment_) {
     Eigen::Matrix<double, 6, 1> s = Eigen::Matrix<double, 6, 1>::Zero();
@@ -278,6 +292,16 @@ void GpsPoseGraph::TransformOdometry(const Eigen::Isometry3d& T) {
     n->T_odom_imu = T * n->T_odom_imu;
     if (!alignment_) PoseToArray(n->T_odom_imu, n->x);
   }
+  if (alignment_ && !config_.use_height) AnchorStartHeight();
+}
+
+void GpsPoseGraph::AnchorStartHeight() {
+  // The estimator re-levels about its current position, so every turn moves the first pose
+  // in the odometry frame (0.5 deg a kilometre away: 9 m of height); what is known is the
+  // first pose's ENU height, so the vertical offset is set from where that pose now is.
+  Eigen::Isometry3d& T = alignment_->T_enu_odom;
+  T.translation().z() = 0;
+  T.translation().z() = start_height_m_ - (T * nodes_.front()->T_odom_imu).translation().z();
 }
 
 void GpsPoseGraph::Finish() {

@@ -52,6 +52,9 @@ struct GpsFusionConfig {
   // velocities correct.
   double degenerate_sigma_scale = 30.0;  // [-]
   double failed_sigma_scale = 100.0;     // [-]
+  // A degenerate step that says along which directions is barely trusted along them: this
+  // sigma per revolution (the fixes' velocities then hold the distance driven).
+  double degenerate_direction_sigma_m = 0.5;  // [m]
   // Heights of a low-cost receiver near buildings are poor (reflections from the low
   // satellites push the fix up by metres to tens of metres), so by default the fixes
   // constrain the horizontal position only and the height comes from the odometry, placed by
@@ -108,6 +111,8 @@ struct GpsFusionConfig {
              "odometry sigma multiple of a revolution with a degenerate registration");
     v.Double("failed_sigma_scale", &failed_sigma_scale, "", 1, 1e6,
              "odometry sigma multiple of a revolution whose registration was rejected");
+    v.Double("degenerate_direction_sigma_m", &degenerate_direction_sigma_m, "m", 1e-4, 1e4,
+             "odometry sigma per revolution along a degenerate registration's directions");
     v.Double("gate_chi2", &gate_chi2, "", 0.1, 1e6,
              "chi-square (2 dof, or 3 with use_height) above which a fix is rejected");
     v.Double("prediction_sigma_m", &prediction_sigma_m, "m", 0, 100,
@@ -151,12 +156,16 @@ class GpsPoseGraph {
   // The odometry's pose of a new revolution (times increasing). Returns the pose in ENU once
   // aligned, otherwise in the odometry frame.
   enum class StepQuality { kTracking, kDegenerate, kFailed };
+  // For a degenerate step, degenerate_body: the directions (unit, IMU frame at t) the
+  // registration could not fix the position along; the step is then barely trusted along them
+  // (degenerate_direction_sigma_m).
   Eigen::Isometry3d AddOdometry(double t, const Eigen::Isometry3d& T_odom_imu,
-                                StepQuality quality = StepQuality::kTracking);
+                                StepQuality quality = StepQuality::kTracking,
+                                const std::vector<Eigen::Vector3d>& degenerate_body = {});
   // A fix with t at or before the last AddOdometry() time (later ones: std::invalid_argument).
   FixVerdict AddFix(const GpsMeasurement& fix);
-  // Without use_height: the ENU height of the odometry frame's origin (the first IMU pose),
-  // e.g. the origin's height plus the IMU's height above the road at the start [m].
+  // Without use_height: the ENU height of the first IMU pose, e.g. the origin's height plus
+  // the IMU's height above the road at the start [m].
   void SetStartHeight(double z_enu) { start_height_m_ = z_enu; }
   // The odometry frame changed (x_new = T x_old, e.g. re-levelled): the stored odometry poses
   // follow, so the increments stay those of one frame.
@@ -184,6 +193,9 @@ class GpsPoseGraph {
   Attachment Attach(double t) const;
   void TryAlign();
   void Optimize(size_t first_free, int iterations);
+  // Without use_height: the alignment's vertical offset that puts the first pose at the
+  // start height.
+  void AnchorStartHeight();
   // Fix k's position (accepted) or velocity (accepted or rejected) joins the graph.
   bool HasVelocityPair(size_t k) const;
   Eigen::Isometry3d NodePose(size_t i) const;
