@@ -265,6 +265,7 @@ void Run(const RunOptions& o) {
   report.gps_fixes = static_cast<int>(input.gps_fixes_enu.size());
   report.gps_used = ours.gps_used;
   report.gps_rejected = ours.gps_rejected;
+  report.gps_mean_error_en_m = ev.gps_mean_error_en_m;
   report.figures = figures.written;
   report.config = ConfigPairs(config.params, data.source != RunDataset::Source::kGiven);
   report.peak_memory_mb = PeakMemoryMb();
@@ -280,6 +281,12 @@ void Run(const RunOptions& o) {
       kOursName, data_s / ours.wall_s, data_s, ours.wall_s, ours.median_ms, ours.p99_ms);
   std::printf("GPS: %zu fixes in the data, %d fused, %d rejected; peak memory %.0f MB\n",
               input.gps_fixes_enu.size(), ours.gps_used, ours.gps_rejected, *report.peak_memory_mb);
+  if (ev.gps_mean_error_en_m) {
+    std::printf("the fixes' mean error over the drive (their common offset, in every absolute "
+                "position fused from them): %.2f m east, %.2f m north, %.2f m horizontally\n",
+                ev.gps_mean_error_en_m->x(), ev.gps_mean_error_en_m->y(),
+                ev.gps_mean_error_en_m->norm());
+  }
   run.Commit();
   std::printf("wrote %s (report.md, metrics.json", o.out_dir.c_str());
   for (const ReportFigure& f : figures.written) std::printf(", %s", f.file.c_str());

@@ -47,7 +47,16 @@ RunEvaluation EvaluateRun(const RunEvaluationInput& in) {
   try {
     EvaluationConfig c = Config("none", in.segment_m);
     c.segment_lengths_m.clear();
-    g.enu = EvaluateTrajectory(AntennaTrajectory(in.truth, in.gnss_lever_arm_m), g.in_enu, c);
+    const Trajectory antenna = AntennaTrajectory(in.truth, in.gnss_lever_arm_m);
+    g.enu = EvaluateTrajectory(antenna, g.in_enu, c);
+    const AssociatedPoses a = AssociateByTime(antenna, g.in_enu, c.max_gap_s);
+    if (!a.t.empty()) {
+      Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+      for (size_t i = 0; i < a.t.size(); ++i) {
+        sum += (a.T_world_estimate[i].translation() - a.T_world_truth[i].translation()).head<2>();
+      }
+      r.gps_mean_error_en_m = sum / static_cast<double>(a.t.size());
+    }
   } catch (const std::runtime_error& e) {
     g.problem = e.what();
   }

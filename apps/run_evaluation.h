@@ -37,6 +37,9 @@ struct RunEvaluationInput {
 
 struct RunEvaluation {
   MethodEvaluation ours, lidar_inertial, gps;
+  // The raw fixes' mean horizontal error (east, north) [m] over the drive: the offset their
+  // slowly wandering errors share, which no fusion without a reference station can see.
+  std::optional<Eigen::Vector2d> gps_mean_error_en_m;
 };
 
 inline constexpr const char* kOursName = "ours (GPS + LiDAR + IMU)";

@@ -128,6 +128,17 @@ std::string ReportMarkdown(const RunReport& r) {
     if (r.gps_fixes) o << "- fixes: " << *r.gps_fixes << "\n";
     if (r.gps_used) o << "- fused by the estimator: " << *r.gps_used << "\n";
     if (r.gps_rejected) o << "- rejected by the estimator: " << *r.gps_rejected << "\n";
+    if (r.gps_mean_error_en_m) {
+      std::snprintf(line, sizeof(line),
+                    "- the fixes' mean error over the drive: %.2f m east, %.2f m north (%.2f m "
+                    "horizontally). ",
+                    r.gps_mean_error_en_m->x(), r.gps_mean_error_en_m->y(),
+                    r.gps_mean_error_en_m->norm());
+      o << line
+        << "A low-cost receiver's errors wander over minutes, so this common offset is part of "
+           "every absolute position fused from them; only a reference station (RTK) removes "
+           "it.\n";
+    }
     o << "\n";
   }
   if (!r.figures.empty()) {
@@ -171,6 +182,10 @@ std::string MetricsJson(const RunReport& r) {
   o << ",\n  \"gps\": {\"fixes\": " << (r.gps_fixes ? std::to_string(*r.gps_fixes) : "null")
     << ", \"used\": " << (r.gps_used ? std::to_string(*r.gps_used) : "null")
     << ", \"rejected\": " << (r.gps_rejected ? std::to_string(*r.gps_rejected) : "null")
+    << ", \"mean_error_en_m\": "
+    << (r.gps_mean_error_en_m ? "[" + JsonNumber(r.gps_mean_error_en_m->x()) + ", " +
+                                    JsonNumber(r.gps_mean_error_en_m->y()) + "]"
+                              : std::string("null"))
     << "},\n  \"figures\": [";
   for (size_t i = 0; i < r.figures.size(); ++i) {
     o << (i ? ", " : "") << "{\"file\": " << JsonString(r.figures[i].file)

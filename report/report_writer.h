@@ -5,6 +5,8 @@
 
 #include <cstdint>
 #include <optional>
+
+#include <Eigen/Core>
 #include <string>
 #include <utility>
 #include <vector>
@@ -60,6 +62,8 @@ struct RunReport {
   std::optional<int> gps_fixes;          // valid fixes in the data
   std::optional<int> gps_used;           // fixes the estimator fused
   std::optional<int> gps_rejected;       // fixes the estimator refused (outlier gate)
+  // The raw fixes' mean horizontal error (east, north) over the drive [m]: their common offset.
+  std::optional<Eigen::Vector2d> gps_mean_error_en_m;
   std::vector<ReportFigure> figures;
   std::vector<std::pair<std::string, std::string>> config;  // key, value as the run used them
 };

@@ -121,6 +121,7 @@ TEST(ReportWriterTest, JsonParsesBackToTheNumbers) {
                    15.461);
   EXPECT_DOUBLE_EQ(j["timing"]["ms_per_scan_p99"].as<double>(), 61.5);
   EXPECT_EQ(j["gps"]["rejected"].as<int>(), 7);
+  EXPECT_TRUE(j["gps"]["mean_error_en_m"].IsNull());  // not given
   EXPECT_EQ(j["figures"][1]["file"].as<std::string>(), "error.png");
   EXPECT_EQ(j["config"]["window.size"].as<std::string>(), "10");
 
@@ -132,6 +133,15 @@ TEST(ReportWriterTest, JsonParsesBackToTheNumbers) {
   EXPECT_TRUE(k["methods"][1]["position_error_m"]["max"].IsNull());
   EXPECT_TRUE(k["timing"].IsNull());
   EXPECT_TRUE(k["gps"]["rejected"].IsNull());
+
+  RunReport offset = Example();
+  offset.gps_mean_error_en_m = Eigen::Vector2d(-1.36, 2.5);
+  const YAML::Node m = YAML::Load(MetricsJson(offset));
+  ASSERT_EQ(m["gps"]["mean_error_en_m"].size(), 2u);
+  EXPECT_DOUBLE_EQ(m["gps"]["mean_error_en_m"][0].as<double>(), -1.36);
+  EXPECT_DOUBLE_EQ(m["gps"]["mean_error_en_m"][1].as<double>(), 2.5);
+  EXPECT_NE(ReportMarkdown(offset).find("-1.36 m east, 2.50 m north (2.85 m horizontally)"),
+            std::string::npos);
 }
 
 TEST(ReportWriterTest, MetricsFromAnEvaluationPickTheSegmentLength) {

@@ -94,6 +94,11 @@ TEST_F(RunCli, ShortBlockDriveWritesReportMetricsAndFigures) {
   }
   EXPECT_GT(j["peak_memory_mb"].as<double>(), 0);
   EXPECT_EQ(j["gps"]["fixes"].as<int>(), j["methods"][2]["position_error_m"]["count"].as<int>());
+  // The fixes' common offset: the norm of their mean error, at most their mean error's norm.
+  ASSERT_EQ(j["gps"]["mean_error_en_m"].size(), 2u);
+  const double east = j["gps"]["mean_error_en_m"][0].as<double>();
+  const double north = j["gps"]["mean_error_en_m"][1].as<double>();
+  EXPECT_LE(std::hypot(east, north), j["methods"][2]["position_error_m"]["mean"].as<double>());
   EXPECT_EQ(j["figures"].size(), 3u);
 
   for (const fs::directory_entry& e : fs::directory_iterator(dir_)) {
