@@ -241,8 +241,8 @@ TEST(GpsPoseGraph, VelocitiesHoldTheDistanceWhereTheOdometrySlips) {
               without, with, directions);
   EXPECT_LT(directions, 0.5 * with);
   // The fixes' weight is scaled for their correlation (fix_information_scale), so what is
-  // left of the 60 m slip with positions alone is metres; the velocities take a third off it
-  // and keep the trajectory within a metre of the receiver's own wander.
+  // left of the 60 m slip with positions alone is about a metre; the velocities cut it by at
+  // least a quarter, and knowing the weak direction cuts what remains by half again.
   EXPECT_LT(with, 1.0);
   EXPECT_LT(with, 0.75 * without);
 }

@@ -80,8 +80,9 @@ struct GpsFusionConfig {
   double fix_information_scale = 0.01;  // (0, 1] [-]
   // Consecutive fixes with velocities (gps_displacement_factor.h): the antenna's displacement
   // between them is the trapezoid of the two velocities, whose own error in turns and under
-  // jerk is this per axis; pairs further apart are not used.
-  double velocity_model_sigma_m = 0.1;  // [m]
+  // jerk is this per axis (dt^3 / 12 x jerk: 0.04 m at 0.5 m/s^3 over 1 s, as much again at
+  // 5 m/s turning at 0.3 rad/s); pairs further apart are not used.
+  double velocity_model_sigma_m = 0.05;  // [m]
   double max_velocity_gap_s = 1.5;      // [s]
   double horizon_s = 30.0;       // poses re-optimised by each accepted fix [s]
   int max_iterations = 5;        // per accepted fix [-]
