@@ -43,7 +43,9 @@ struct GpsFusionConfig {
   double max_alignment_yaw_sigma_deg = 1.0;  // align once the yaw is known this well [deg]
   double odometry_translation_sigma_m = 0.005;     // per revolution [m]
   double odometry_translation_sigma_per_m = 0.0001;  // plus this per metre of the step [m/m]
-  double odometry_rotation_sigma_deg = 0.001;       // per revolution [deg]
+  // The odometry's heading wanders by about 0.2 deg in 100 s (industrial seed 1): as a random
+  // walk over 1000 revolutions, 0.006 deg each; 0.001 held it as if it drifted five times less.
+  double odometry_rotation_sigma_deg = 0.003;       // per revolution [deg]
   // A revolution whose registration was rejected is IMU dead reckoning only, one whose
   // registration was degenerate is partly: their steps get these multiples of the sigmas, so
   // the fixes can bend the trajectory where the odometry was weak.
