@@ -199,7 +199,8 @@ class GpsPoseGraph {
   // Without use_height: the alignment's vertical offset that puts the first pose at the
   // start height.
   void AnchorStartHeight();
-  // Fix k's position (accepted) or velocity (accepted or rejected) joins the graph.
+  // Whether fixes k - 1 and k (both gated, accepted or rejected, with velocities, at most
+  // max_velocity_gap_s apart) constrain the displacement between their poses.
   bool HasVelocityPair(size_t k) const;
   Eigen::Isometry3d NodePose(size_t i) const;
 
