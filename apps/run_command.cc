@@ -192,12 +192,12 @@ void Run(const RunOptions& o) {
                Format("; GPS %.0f fixes, %.0f fused, %.0f rejected", ours.gps_fixes, ours.gps_used,
                       ours.gps_rejected) +
                (ours.gps_aligned ? "" : "; never aligned to ENU"));
-  const Trajectory odometry = ReadTum(run.Path("ours/trajectory_odometry.tum"));
   std::filesystem::create_directories(run.Path("lidar_inertial"));
-  WriteTum(run.Path("lidar_inertial/trajectory.tum"), odometry);
+  std::filesystem::copy_file(run.Path("ours/trajectory_odometry.tum"),
+                             run.Path("lidar_inertial/trajectory.tum"));
   Stage(3, std::string(kLidarInertialName) +
                Format(": %.0f poses, the full system's odometry before the GPS graph",
-                      odometry.size()));
+                      ours.revolutions));
   scene_future.get();
 
   // 4. The raw fixes, over the span the estimators processed.

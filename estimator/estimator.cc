@@ -380,12 +380,6 @@ Eigen::Isometry3d Estimator::ReLevel() {
   return T;
 }
 
-bool Estimator::DeskewLastScan(LidarScan* scan) const {
-  if (!last_motion_) return false;
-  deskewer_.Apply(*last_motion_, scan->t_end, scan);
-  return true;
-}
-
 void Estimator::UpdateMap(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu) {
   map_.InsertScan(features_body, T_world_imu);
   map_.RemoveFarFrom(T_world_imu.translation());

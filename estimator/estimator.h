@@ -56,11 +56,9 @@ class Estimator {
   bool initialized() const { return initialized_; }
   const NavState& state() const { return state_; }
   const VoxelMap& map() const { return map_; }
-  // De-skews the revolution last given to AddScan (all its points, not only the features)
-  // along the motion used for it: x, y, z become the IMU frame at scan.t_end, for the map
-  // builder. False before the first scan.
-  bool DeskewLastScan(LidarScan* scan) const;
-  // The motion DeskewLastScan uses (nullopt before the first scan), for de-skewing elsewhere.
+  // The motion the revolution last given to AddScan was de-skewed along (nullopt before the
+  // first scan): Deskewer::Apply with it and t_ref = scan.t_end puts all the revolution's
+  // points, not only the features, in the IMU frame at its end, for the map builder.
   const std::optional<ScanMotion>& last_motion() const { return last_motion_; }
 
  private:
