@@ -133,7 +133,7 @@ TEST(GnssNmea, GsaGsvVtgGll) {
 
 TEST(GnssNmea, MalformedAndUnsupported) {
   std::string error;
-  for (const std::string body : {
+  for (const std::string& body : std::vector<std::string>{
            "GPGGA,171926.00,44x4.14063,N,12118.85478,W,1,12,0.91,1147.2,M,-21.3,M,,",
            "GPGGA,171926.00,4404.14063,X,12118.85478,W,1,12,0.91,1147.2,M,-21.3,M,,",
            "GPGGA,171926.00,4460.00000,N,12118.85478,W,1,12,0.91,1147.2,M,-21.3,M,,",
@@ -142,6 +142,9 @@ TEST(GnssNmea, MalformedAndUnsupported) {
            "GPGGA,171926.00,4404.14063,N,,,1,12,0.91,1147.2,M,-21.3,M,,",
            "GPGGA,251926.00,4404.14063,N,12118.85478,W,1,12,0.91,1147.2,M,-21.3,M,,",
            "GPGGA,171926.00,4404.14063,N,12118.85478,W,1,12,inf,1147.2,M,-21.3,M,,",
+           // A plain decimal that overflows a double (found by the fuzzer).
+           "GPGGA,171926.00,4404.14063,N,12118.85478,W,1,12," + std::string(400, '4') +
+               ",1147.2,M,-21.3,M,,",
            "GPGGA,171926.00,4404.14063,N",
            "GPRMC,171926.00,X,4404.14063,N,12118.85478,W,0.1,,180315,,,A",
            "GPRMC,171926.00,A,4404.14063,N,12118.85478,W,0.1,,181315,,,A",

@@ -1,6 +1,7 @@
 #include "drivers/gnss/nmea_parser.h"
 
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 
 namespace galio {
@@ -51,7 +52,10 @@ class Fields {
     const std::string& s = (*this)[i];
     if (s.empty()) return std::nullopt;
     if (!IsDecimal(s)) Fail(i, "not a number");
-    return std::strtod(s.c_str(), nullptr);
+    // A long enough digit string is a valid decimal that overflows a double.
+    const double value = std::strtod(s.c_str(), nullptr);
+    if (!std::isfinite(value)) Fail(i, "number out of range");
+    return value;
   }
   std::optional<int> Int(size_t i) const {
     const std::string& s = (*this)[i];

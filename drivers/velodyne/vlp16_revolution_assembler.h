@@ -95,7 +95,6 @@ class Vlp16RevolutionAssembler {
 
   std::optional<Vlp16DataPacket> pending_;  // held back until the next packet arrives
   double pending_time_s_ = 0;               // its first firing [s]
-  bool pending_after_gap_ = false;          // packets were lost or silent before it
   uint32_t last_timestamp_us_ = 0;          // of the last accepted packet
   double hour_base_s_ = 0;                  // hours elapsed since the first packet's hour
   bool started_ = false;
