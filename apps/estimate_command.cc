@@ -75,6 +75,10 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   if (!o.quiet) {
     std::printf("trajectory: %s/trajectory.tum (%zu poses of %zu revolutions)\n",
                 o.out_dir.c_str(), s.final_poses, n);
+    if (s.recoveries > 0) {
+      std::printf("odometry: re-anchored on the LiDAR %d times after drifting (status.csv: "
+                  "recovered)\n", s.recoveries);
+    }
     if (gps) {
       std::printf("gps: %d fixes, %d used, %d rejected%s\n", s.gps_fixes, s.gps_used,
                   s.gps_rejected, s.gps_aligned ? "" : " (never aligned)");

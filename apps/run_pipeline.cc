@@ -82,6 +82,7 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
   }
   std::optional<ScanEstimate> e = estimator_.AddScan(scan);
   if (!e) return e;
+  recoveries_ = e->recoveries;
   if (e->frame_change) {  // re-levelled: the earlier poses move with the map
     for (StampedPose& p : odometry_) p.T_world_body = *e->frame_change * p.T_world_body;
     if (options_.use_gps) {
@@ -96,7 +97,8 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
   if (options_.use_gps) {
     // How far the odometry step can be trusted: a rejected registration is dead reckoning.
     graph_.AddOdometry(e->t, e->state.T_world_imu,
-                       e->status == EstimatorStatus::kRegistrationFailed
+                       e->status == EstimatorStatus::kRecovered ? GpsPoseGraph::StepQuality::kRecovered
+                       : e->status == EstimatorStatus::kRegistrationFailed
                            ? GpsPoseGraph::StepQuality::kFailed
                        : e->status == EstimatorStatus::kDegenerate
                            ? GpsPoseGraph::StepQuality::kDegenerate
@@ -184,6 +186,7 @@ PipelineSummary RunPipeline::Finish() {
   summary.median_ms = ms[(ms.size() - 1) / 2];
   summary.p99_ms = ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * ms.size()))];
   summary.final_poses = final_poses.size();
+  summary.recoveries = recoveries_;
   return summary;
 }
 

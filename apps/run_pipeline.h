@@ -49,6 +49,7 @@ struct PipelineSummary {
   int gps_fixes = 0, gps_used = 0, gps_rejected = 0;  // usable fixes given; their verdicts
   bool gps_aligned = false;
   size_t final_poses = 0;  // in trajectory.tum
+  int recoveries = 0;      // the odometry was re-anchored on the LiDAR (status "recovered")
 };
 
 class RunPipeline {
@@ -102,6 +103,7 @@ class RunPipeline {
 
   Trajectory odometry_, online_;
   std::vector<double> ms_;
+  int recoveries_ = 0;
   FILE* timing_ = nullptr;
   FILE* status_ = nullptr;
   std::optional<ScanEstimate> last_;

@@ -55,6 +55,7 @@ const char* EstimatorStatusName(EstimatorStatus s) {
     case EstimatorStatus::kTracking: return "tracking";
     case EstimatorStatus::kDegenerate: return "degenerate";
     case EstimatorStatus::kRegistrationFailed: return "registration_failed";
+    case EstimatorStatus::kRecovered: return "recovered";
   }
   return "unknown";
 }
@@ -67,7 +68,8 @@ Estimator::Estimator(const EstimatorConfig& config, const Eigen::Isometry3d& T_i
       registration_(config.registration),
       propagator_(config.imu),
       map_(config.map),
-      window_(config.window, config.imu) {}
+      window_(config.window, config.imu),
+      lockout_(config.recovery) {}
 
 void Estimator::AddImu(const ImuSample& sample) {
   if (!imu_.empty() && sample.t <= imu_.back().t) return;  // duplicates or reordering
@@ -140,7 +142,36 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
     }
     information = P.transpose() * information * P;
   }
-  if (fuse) {
+  // Failure recovery: the gate's blind spot, a drifted state (lockout_detector.h).
+  bool recovered = false;
+  if (fuse && config_.recovery.enabled) {
+    const double min_information = std::pow(config_.recovery.max_translation_sigma_m, -2);
+    const bool counts =
+        reg.success && reg.degeneracy.translation_eigenvalues.minCoeff() >= min_information;
+    const Eigen::Matrix3d dR_gyro =
+        state_.T_world_imu.rotation().transpose() * predicted.T_world_imu.rotation();
+    lockout_.Observe(scan.t_end, reg.T_world_imu, counts, !accepted, dR_gyro);
+    recovered = lockout_.Triggered(predicted.T_world_imu.translation(), predicted.v_world);
+  }
+  if (recovered) {
+    // Re-anchored on the registration, with the run's velocity; biases and tilt start from
+    // their estimates, under the recovery's priors. The window starts over from this state.
+    NavState anchor = predicted;
+    anchor.T_world_imu = reg.T_world_imu;
+    anchor.v_world = lockout_.Velocity();
+    lockout_.Reset();
+    SlidingWindow::RestartSigmas sigmas;
+    sigmas.velocity_mps = config_.recovery.velocity_sigma_mps;
+    sigmas.gyro_bias = config_.recovery.gyro_bias_sigma;
+    sigmas.accel_bias = config_.recovery.accel_bias_sigma;
+    sigmas.tilt_deg = config_.recovery.tilt_sigma_deg;
+    window_.Restart(sigmas);
+    window_.Add(anchor, std::nullopt, reg.T_world_imu, information, GyroAround(imu_, scan.t_end));
+    window_.Optimize();
+    next = window_.newest();
+    accepted = true;
+    ++recoveries_;
+  } else if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
     window_.Add(predicted, std::move(imu),
@@ -186,9 +217,11 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   TrimImu();
 
   out.state = state_;
-  out.status = !accepted                   ? EstimatorStatus::kRegistrationFailed
+  out.status = recovered                  ? EstimatorStatus::kRecovered
+               : !accepted                 ? EstimatorStatus::kRegistrationFailed
                : reg.degeneracy.degenerate ? EstimatorStatus::kDegenerate
                                            : EstimatorStatus::kTracking;
+  out.recoveries = recoveries_;
   if (accepted && reg.degeneracy.degenerate) {
     for (const Eigen::Vector3d& u : reg.degeneracy.degenerate_translation) {
       out.degenerate_translation_body.push_back(state_.T_world_imu.rotation().transpose() * u);

@@ -20,12 +20,15 @@
 #include "estimator/imu/imu_propagator.h"
 #include "estimator/imu/nav_state.h"
 #include "estimator/mapping/voxel_map.h"
+#include "estimator/recovery/lockout_detector.h"
 #include "estimator/registration/scan_to_map.h"
 #include "estimator/window/sliding_window.h"
 
 namespace galio {
 
-enum class EstimatorStatus { kInitializing, kTracking, kDegenerate, kRegistrationFailed };
+// kRecovered: the LiDAR steadily contradicted the state and the state was re-anchored on it
+// (lockout_detector.h); the pose jumped by the drift it had accumulated.
+enum class EstimatorStatus { kInitializing, kTracking, kDegenerate, kRegistrationFailed, kRecovered };
 const char* EstimatorStatusName(EstimatorStatus s);
 
 struct ScanEstimate {
@@ -33,6 +36,7 @@ struct ScanEstimate {
   NavState state;
   EstimatorStatus status = EstimatorStatus::kInitializing;
   bool static_start = false;       // initialised from a static IMU window
+  int recoveries = 0;              // re-anchorings so far (kRecovered), this one included
   int edges = 0, surfaces = 0, ground = 0;  // features used
   int correspondences = 0;
   // For a degenerate registration: the directions it could not fix the position along, unit
@@ -90,6 +94,7 @@ class Estimator {
   ImuPropagator propagator_;
   VoxelMap map_;
   SlidingWindow window_;
+  LockoutDetector lockout_;
   std::vector<ImuSample> imu_;  // recent samples, sorted by time
   bool initialized_ = false;
   NavState state_;
@@ -98,6 +103,7 @@ class Estimator {
   int bootstrap_scans_ = 0;
   double last_accepted_t_ = 0;  // [s] the last registration the gate let through
   int64_t last_relevel_slot_ = -1;  // floor(t / relevel.interval_s) last checked
+  int recoveries_ = 0;
 };
 
 }  // namespace galio

@@ -12,6 +12,7 @@
 #include "estimator/initialization/relevel.h"
 #include "estimator/mapping/map_builder.h"
 #include "estimator/mapping/voxel_map.h"
+#include "estimator/recovery/lockout_detector.h"
 #include "estimator/registration/scan_to_map.h"
 #include "estimator/window/sliding_window.h"
 
@@ -37,6 +38,7 @@ struct EstimatorConfig {
   ImuNoiseConfig imu;
   InitializationConfig init;
   ReLevelConfig relevel;
+  RecoveryConfig recovery;
   FeatureExtractionConfig features;
   DeskewConfig deskew;
   ScanToMapConfig registration;
@@ -71,6 +73,7 @@ struct EstimatorConfig {
     v.Group("imu", &imu);
     v.Group("init", &init);
     v.Group("relevel", &relevel);
+    v.Group("recovery", &recovery);
     v.Group("features", &features);
     v.Group("deskew", &deskew);
     v.Group("registration", &registration);

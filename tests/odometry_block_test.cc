@@ -17,6 +17,12 @@ namespace galio {
 namespace {
 namespace fs = std::filesystem;
 
+// A fault of the IMU: `accel` added to every sample in [t_start, t_end).
+struct ImuFault {
+  double t_start = 0, t_end = 0;                    // [s]
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();  // [m/s^2]
+};
+
 class OdometryBlockTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -39,7 +45,8 @@ class OdometryBlockTest : public ::testing::Test {
     delete dir_;
   }
 
-  static Trajectory Run(const EstimatorConfig& config, const std::string& name = "data") {
+  static Trajectory Run(const EstimatorConfig& config, const std::string& name = "data",
+                        const ImuFault& fault = {}, int* recoveries = nullptr) {
     const DatasetReader data((*dir_ / name).string());
     Estimator estimator(config, data.info().T_imu_lidar);
     Trajectory out;
@@ -47,9 +54,14 @@ class OdometryBlockTest : public ::testing::Test {
     for (size_t i = 0; i < data.scans().size(); ++i) {
       const LidarScan scan = data.LoadScan(i);
       while (next < data.imu().size() && (next == 0 || data.imu()[next - 1].t < scan.t_end)) {
-        estimator.AddImu(data.imu()[next++]);
+        ImuSample s = data.imu()[next++];
+        if (s.t >= fault.t_start && s.t < fault.t_end) s.accel += fault.accel;
+        estimator.AddImu(s);
       }
-      if (auto e = estimator.AddScan(scan)) out.push_back({e->t, e->state.T_world_imu});
+      if (auto e = estimator.AddScan(scan)) {
+        out.push_back({e->t, e->state.T_world_imu});
+        if (recoveries) *recoveries = e->recoveries;
+      }
     }
     return out;
   }
@@ -76,6 +88,40 @@ TEST_F(OdometryBlockTest, LidarInertialDriftIsBounded) {
   // of that size stays within ~5 cm; 0.2 % of the distance allows for the heading error the
   // gyro noise (7 mdps/sqrt(Hz)) and the map leave. Failing this means the estimator drifts.
   EXPECT_LT(r.position_error_m.max, 0.05 + 0.002 * path);
+}
+
+TEST_F(OdometryBlockTest, RecoversFromAnImuFault) {
+  // Half a second of a 6 m/s^2 error on the body's lateral axis (a shock, a saturated axis):
+  // the state's velocity jumps by 3 m/s sideways, the registrations then disagree with the
+  // prediction by more than the gate admits, and without a recovery the LiDAR is locked out
+  // for good (the drive ends over 100 m off).
+  const ImuFault fault{12.0, 12.5, Eigen::Vector3d(0.0, 6.0, 0.0)};
+  const Trajectory truth = ReadTum((*dir_ / "data" / "ground_truth.tum").string());
+  EvaluationConfig ec;
+  ec.alignment = "se3";
+  double mean_error_m[2] = {0, 0};
+  for (bool enabled : {false, true}) {
+    EstimatorConfig config;
+    config.recovery.enabled = enabled;
+    int recoveries = 0;
+    const Trajectory estimate = Run(config, "data", fault, &recoveries);
+    const EvaluationResult r = EvaluateTrajectory(truth, estimate, ec);
+    mean_error_m[enabled] = r.position_error_m.mean;
+    std::printf("recovery %s: %d recoveries, position error mean %.3f m, max %.3f m\n",
+                enabled ? "on" : "off", recoveries, r.position_error_m.mean,
+                r.position_error_m.max);
+    if (enabled) {
+      EXPECT_GE(recoveries, 1);
+      // Re-anchored within a second or two of the lock-out (run_length revolutions), when the
+      // state had drifted by a few metres at most; afterwards the odometry is as good as
+      // before, so the drive's mean error stays at the level of that transient.
+      EXPECT_LT(r.position_error_m.max, 5.0);
+      EXPECT_LT(r.position_error_m.mean, 0.5);
+    } else {
+      EXPECT_EQ(recoveries, 0);
+    }
+  }
+  EXPECT_GT(mean_error_m[0], 20.0 * mean_error_m[1]);  // what the recovery is for
 }
 
 TEST_F(OdometryBlockTest, LidarOnlyAlsoTracks) {

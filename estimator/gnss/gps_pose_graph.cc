@@ -52,7 +52,8 @@ Eigen::Isometry3d GpsPoseGraph::AddOdometry(double t, const Eigen::Isometry3d& T
   auto node = std::make_unique<Node>();
   node->t = t;
   node->T_odom_imu = T_odom_imu;
-  node->sigma_scale = quality == StepQuality::kFailed       ? config_.failed_sigma_scale
+  node->sigma_scale = quality == StepQuality::kRecovered    ? config_.recovered_sigma_scale
+                      : quality == StepQuality::kFailed     ? config_.failed_sigma_scale
                       : quality == StepQuality::kDegenerate ? config_.degenerate_sigma_scale
                                                             : 1.0;
   if (quality == StepQuality::kDegenerate) {

@@ -54,6 +54,9 @@ struct GpsFusionConfig {
   // velocities correct.
   double degenerate_sigma_scale = 30.0;  // [-]
   double failed_sigma_scale = 100.0;     // [-]
+  // The step of a recovery (EstimatorStatus::kRecovered) is the drift the odometry had
+  // accumulated, metres: it tells the graph next to nothing (0.005 m x 1e4 = 50 m).
+  double recovered_sigma_scale = 1e4;    // [-]
   // A degenerate step that says along which directions is barely trusted along them: this
   // sigma per revolution (the fixes' velocities then hold the distance driven).
   double degenerate_direction_sigma_m = 0.5;  // [m]
@@ -114,6 +117,8 @@ struct GpsFusionConfig {
              "odometry sigma multiple of a revolution with a degenerate registration");
     v.Double("failed_sigma_scale", &failed_sigma_scale, "", 1, 1e6,
              "odometry sigma multiple of a revolution whose registration was rejected");
+    v.Double("recovered_sigma_scale", &recovered_sigma_scale, "", 1, 1e9,
+             "odometry sigma multiple of a revolution where the odometry was re-anchored");
     v.Double("degenerate_direction_sigma_m", &degenerate_direction_sigma_m, "m", 1e-4, 1e4,
              "odometry sigma per revolution along a degenerate registration's directions");
     v.Double("gate_chi2", &gate_chi2, "", 0.1, 1e6,
@@ -158,7 +163,7 @@ class GpsPoseGraph {
 
   // The odometry's pose of a new revolution (times increasing). Returns the pose in ENU once
   // aligned, otherwise in the odometry frame.
-  enum class StepQuality { kTracking, kDegenerate, kFailed };
+  enum class StepQuality { kTracking, kDegenerate, kFailed, kRecovered };
   // For a degenerate step, degenerate_body: the directions (unit, IMU frame at t) the
   // registration could not fix the position along; the step is then barely trusted along them
   // (degenerate_direction_sigma_m).

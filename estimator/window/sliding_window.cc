@@ -76,6 +76,12 @@ void SlidingWindow::Add(const NavState& initial, std::optional<PreintegratedImu>
   }
 }
 
+void SlidingWindow::Restart(const RestartSigmas& sigmas) {
+  states_.clear();
+  prior_.reset();
+  restart_ = sigmas;
+}
+
 SpeedBiasPriorFactor::Vector9d SlidingWindow::SpeedBiasPriorSigma() const {
   SpeedBiasPriorFactor::Vector9d sigma;
   sigma << Eigen::Vector3d::Constant(config_.prior_velocity_sigma_mps),
@@ -93,6 +99,12 @@ LinearPrior SlidingWindow::FirstPrior(const State& s) const {
   sigma << Eigen::Vector3d::Constant(config_.prior_position_sigma_m),
       Eigen::Vector3d::Constant(config_.prior_rotation_sigma_deg * M_PI / 180.0),
       SpeedBiasPriorSigma(), Eigen::Vector2d::Constant(config_.prior_tilt_sigma_deg * M_PI / 180.0);
+  if (restart_) {
+    sigma.segment<3>(6).setConstant(restart_->velocity_mps);
+    sigma.segment<3>(9).setConstant(restart_->gyro_bias);
+    sigma.segment<3>(12).setConstant(restart_->accel_bias);
+    sigma.segment<2>(15).setConstant(restart_->tilt_deg * M_PI / 180.0);
+  }
   prior.J = sigma.cwiseInverse().asDiagonal();
   return prior;
 }

@@ -102,6 +102,17 @@ class SlidingWindow {
            const Eigen::Matrix<double, 6, 6>& information,
            const std::optional<Eigen::Vector3d>& gyro = std::nullopt);
 
+  // Starts over (failure recovery): every state and the prior are dropped; the next Add begins
+  // a new window whose first prior has these sigmas on velocity, biases and gravity's tilt
+  // (the position and attitude ones are the config's).
+  struct RestartSigmas {
+    double velocity_mps = 0;  // [m/s]
+    double gyro_bias = 0;     // [rad/s]
+    double accel_bias = 0;    // [m/s^2]
+    double tilt_deg = 0;      // [deg]
+  };
+  void Restart(const RestartSigmas& sigmas);
+
   // Optimises the window (with `marginalize: false`, every state but the oldest's pose). Returns
   // false when the solver failed (the states keep their previous values).
   bool Optimize();
@@ -136,6 +147,7 @@ class SlidingWindow {
   std::deque<std::unique_ptr<State>> states_;
   std::optional<LinearPrior> prior_;  // on states_.front() and the tilt
   double tilt_[2] = {0, 0};           // gravity's tilt, an ImuGravityFactor block [rad]
+  std::optional<RestartSigmas> restart_;  // for the first prior after Restart
 };
 
 }  // namespace galio
