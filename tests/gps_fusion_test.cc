@@ -247,6 +247,52 @@ TEST(GpsPoseGraph, VelocitiesHoldTheDistanceWhereTheOdometrySlips) {
   EXPECT_LT(with, 0.75 * without);
 }
 
+// The estimator re-anchored its odometry at t = 100 s (EstimatorStatus::kRecovered): that one
+// step is a 4 m jump the car never made, the steps before and after are good. Marked as a
+// recovery the graph lets the fixes place the two halves; taken as a tracking step it keeps the
+// jump and bends the drive to share it out.
+double RecoveryJumpError(GpsPoseGraph::StepQuality quality) {
+  const std::vector<StampedPose> truth = Loop(240);
+  const Eigen::Vector3d lever(0, 0, 0.3);
+  GpsPoseGraph graph(GpsFusionConfig(), lever);
+  graph.SetStartHeight(1.5);
+  std::mt19937 rng(17);
+  std::normal_distribution<double> noise(0.0, 1.5);
+  const Eigen::Vector3d jump(0.0, 4.0, 0.0);
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const double t = truth[i].t;
+    Eigen::Isometry3d T_odom = truth[i].T_world_body;
+    if (t > 100) T_odom.translation() += jump;
+    const bool jumped = t > 100 && truth[i - 1].t <= 100;
+    graph.AddOdometry(t, T_odom, jumped ? quality : GpsPoseGraph::StepQuality::kTracking);
+    if (i % 10 != 0) continue;
+    GpsMeasurement m;
+    m.t = t;
+    m.p_enu = truth[i].T_world_body * lever + Eigen::Vector3d(noise(rng), noise(rng), 3 * noise(rng));
+    m.sigma_m << 1.5, 1.5, 4.5;
+    graph.AddFix(m);
+  }
+  graph.Finish();
+  const Trajectory fused = graph.Poses();
+  double error = 0;
+  for (size_t i = 0; i < fused.size(); ++i) {
+    error += (fused[i].T_world_body.translation() - truth[i].T_world_body.translation()).head<2>().norm();
+  }
+  return error / fused.size();
+}
+
+TEST(GpsPoseGraph, ARecoveryStepIsNotBelieved) {
+  const double recovered = RecoveryJumpError(GpsPoseGraph::StepQuality::kRecovered);
+  const double tracking = RecoveryJumpError(GpsPoseGraph::StepQuality::kTracking);
+  std::printf("mean horizontal error: %.2f m with the jump marked as a recovery, %.2f m taken "
+              "as tracking\n", recovered, tracking);
+  // 1.5 m fixes weighted for their correlation (fix_information_scale): each half on its own
+  // is placed to well under a metre, while a believed 4 m jump leaves about half of it on
+  // either side.
+  EXPECT_LT(recovered, 1.0);
+  EXPECT_LT(recovered, 0.5 * tracking);
+}
+
 // The estimator re-levels its frame about the current position once it finds the frame
 // tilted: every pose so far is turned, so the first pose moves in the odometry frame. Its ENU
 // height is what is known (the start on the road), and the graph keeps it there.
