@@ -25,13 +25,16 @@ struct RecoveryConfig {
   // within this span of time (weak registrations in between are skipped) [s]
   double max_run_span_s = 2.0;
   // A registration counts only if it fixes the position this well in every direction (its
-  // information's smallest eigenvalue): a degenerate one agrees with anything along the road.
+  // information's smallest eigenvalue). Not looser: on the harbor's sparse stretches runs of
+  // ten registrations at 3-7 cm slid together, consistently wrong, and 0.1 m let them
+  // re-anchor a good state (every harbor seed then diverged); the block's are at 1 cm or better.
   double max_translation_sigma_m = 0.015;  // [m]
   // Agreement: consecutive registrations turn as the gyro says, and the run's positions fit a
-  // parabola in time (constant acceleration over a second: a car's changes by less than
-  // 1 m/s^2 in that time, 4 cm at the ends) with this RMS residual.
+  // parabola in time (a car's acceleration changes little within two seconds) with this RMS
+  // residual. Registrations de-skewed along a drifted state's motion scatter by a decimetre
+  // or two; with 0.05 m the block test's fault was caught seconds later and ended 3.4 m off.
   double max_rotation_mismatch_deg = 0.5;  // [deg]
-  double max_path_rms_m = 0.2;            // [m]
+  double max_path_rms_m = 0.2;             // [m]
   // The run's velocity (the parabola's, at its last time: good to a few cm/s from positions
   // good to a centimetre) this far from the state's means the state drifted.
   double min_velocity_error_mps = 0.5;  // [m/s]
