@@ -32,7 +32,8 @@ struct RecoveryConfig {
   // Agreement: consecutive registrations turn as the gyro says, and the run's positions fit a
   // parabola in time (a car's acceleration changes little within two seconds) with this RMS
   // residual. Registrations de-skewed along a drifted state's motion scatter by a decimetre
-  // or two; with 0.05 m the block test's fault was caught seconds later and ended 3.4 m off.
+  // or two (a forward fault of 10 m/s^2 on the block drive, counting registrations to 0.1 m:
+  // 3.4 m mean error with 0.05 m here, 0.3 m with 0.2 m).
   double max_rotation_mismatch_deg = 0.5;  // [deg]
   double max_path_rms_m = 0.2;             // [m]
   // The run's velocity (the parabola's, at its last time: good to a few cm/s from positions
