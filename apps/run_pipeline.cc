@@ -82,7 +82,7 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
   }
   std::optional<ScanEstimate> e = estimator_.AddScan(scan);
   if (!e) return e;
-  recoveries_ = e->recoveries;
+  if (e->status == EstimatorStatus::kRecovered) ++recoveries_;
   if (e->frame_change) {  // re-levelled: the earlier poses move with the map
     for (StampedPose& p : odometry_) p.T_world_body = *e->frame_change * p.T_world_body;
     if (options_.use_gps) {

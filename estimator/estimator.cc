@@ -170,7 +170,6 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
     window_.Optimize();
     next = window_.newest();
     accepted = true;
-    ++recoveries_;
   } else if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
@@ -221,7 +220,6 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
                : !accepted                 ? EstimatorStatus::kRegistrationFailed
                : reg.degeneracy.degenerate ? EstimatorStatus::kDegenerate
                                            : EstimatorStatus::kTracking;
-  out.recoveries = recoveries_;
   if (accepted && reg.degeneracy.degenerate) {
     for (const Eigen::Vector3d& u : reg.degeneracy.degenerate_translation) {
       out.degenerate_translation_body.push_back(state_.T_world_imu.rotation().transpose() * u);

@@ -36,7 +36,6 @@ struct ScanEstimate {
   NavState state;
   EstimatorStatus status = EstimatorStatus::kInitializing;
   bool static_start = false;       // initialised from a static IMU window
-  int recoveries = 0;              // re-anchorings so far (kRecovered), this one included
   int edges = 0, surfaces = 0, ground = 0;  // features used
   int correspondences = 0;
   // For a degenerate registration: the directions it could not fix the position along, unit
@@ -103,7 +102,6 @@ class Estimator {
   int bootstrap_scans_ = 0;
   double last_accepted_t_ = 0;  // [s] the last registration the gate let through
   int64_t last_relevel_slot_ = -1;  // floor(t / relevel.interval_s) last checked
-  int recoveries_ = 0;
 };
 
 }  // namespace galio

@@ -60,7 +60,7 @@ class OdometryBlockTest : public ::testing::Test {
       }
       if (auto e = estimator.AddScan(scan)) {
         out.push_back({e->t, e->state.T_world_imu});
-        if (recoveries) *recoveries = e->recoveries;
+        if (recoveries && e->status == EstimatorStatus::kRecovered) ++*recoveries;
       }
     }
     return out;
