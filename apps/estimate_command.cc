@@ -82,6 +82,8 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
     if (gps) {
       std::printf("gps: %d fixes, %d used, %d rejected%s\n", s.gps_fixes, s.gps_used,
                   s.gps_rejected, s.gps_aligned ? "" : " (never aligned)");
+      std::printf("loops: %d revisits registered, %d closed, %d rejected (status.csv: loop)\n",
+                  s.loops.searches, s.loops.accepted, s.loops.rejected);
     }
   }
   summary.revolutions = s.revolutions;

@@ -42,6 +42,7 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
       estimator_(config, T_imu_lidar),
       graph_(config.gps, gnss_lever_arm_m) {
   if (options.write_map) map_.emplace(config.map_output, T_imu_lidar);
+  if (options.use_gps && config.loop.enabled) loops_.emplace(config.loop);
   if (options.origin) {
     origin_ = options.origin;
     enu_.emplace(origin_->latitude, origin_->longitude, origin_->altitude);
@@ -51,7 +52,7 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
   status_ = OpenOrThrow(run.Path("status.csv"));
   std::fprintf(status_, "t,status,edges,surfaces,ground,correspondences,frontend_ms,"
                         "registration_ms,window_ms,gps_ms,map_ms,gps_aligned,bgx,bgy,bgz,bax,bay,"
-                        "baz,relevel_deg\n");
+                        "baz,relevel_deg,loop_ms,loop\n");
 }
 
 RunPipeline::~RunPipeline() {
@@ -85,6 +86,7 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
   if (e->status == EstimatorStatus::kRecovered) ++recoveries_;
   if (e->frame_change) {  // re-levelled: the earlier poses move with the map
     for (StampedPose& p : odometry_) p.T_world_body = *e->frame_change * p.T_world_body;
+    if (loops_) loops_->TransformOdometry(*e->frame_change);
     if (options_.use_gps) {
       graph_.TransformOdometry(*e->frame_change);
     } else {
@@ -117,12 +119,23 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
     }
     said_aligned_ = graph_.aligned();
   }
+  // Loop closure: a revisit registered against the first visit ties the two in the graph.
+  const auto t_loop = Clock::now();
+  if (loops_) {
+    const std::optional<LoopConstraint> loop = loops_->AddRevolution(
+        e->t, e->state.T_world_imu, estimator_.last_map_features(),
+        e->status == EstimatorStatus::kTracking, [&](double t) { return graph_.PoseAt(t); });
+    if (loop) {
+      graph_.AddLoop(*loop);
+      T_out = graph_.LatestPose();
+    }
+  }
   const auto t_map = Clock::now();
   if (options_.write_map) AddToMap(scan, e->t);
   const auto t_done = Clock::now();
   odometry_.push_back({e->t, e->state.T_world_imu});
   online_.push_back({e->t, T_out});
-  WriteRows(*e, Ms(t_gps, t_map), Ms(t_map, t_done));
+  WriteRows(*e, Ms(t_gps, t_loop), Ms(t_loop, t_map), Ms(t_map, t_done));
   last_ = e;
   last_pose_ = T_out;
   return e;
@@ -132,17 +145,20 @@ void RunPipeline::AddToMap(const LidarScan& scan, double t) {
   if (estimator_.last_motion()) map_->Add(t, scan, *estimator_.last_motion());
 }
 
-void RunPipeline::WriteRows(const ScanEstimate& e, double gps_ms, double map_ms) {
-  const double total_ms = e.total_ms + gps_ms + map_ms;
+void RunPipeline::WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms,
+                            double map_ms) {
+  const double total_ms = e.total_ms + gps_ms + loop_ms + map_ms;
   std::fprintf(timing_, "%.6f,%.3f\n", e.t, total_ms);
   ms_.push_back(total_ms);
   const Eigen::Vector3d& bg = e.state.gyro_bias;
   const Eigen::Vector3d& ba = e.state.accel_bias;
   std::fprintf(status_,
-               "%.6f,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.3f\n",
+               "%.6f,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.3f,"
+               "%.3f,%s\n",
                e.t, EstimatorStatusName(e.status), e.edges, e.surfaces, e.ground,
                e.correspondences, e.frontend_ms, e.registration_ms, e.window_ms, gps_ms, map_ms,
-               graph_.aligned() ? 1 : 0, bg.x(), bg.y(), bg.z(), ba.x(), ba.y(), ba.z(), e.relevelled_deg);
+               graph_.aligned() ? 1 : 0, bg.x(), bg.y(), bg.z(), ba.x(), ba.y(), ba.z(), e.relevelled_deg,
+               loop_ms, loops_ ? LoopOutcomeName(loops_->last_outcome()) : "off");
 }
 
 void RunPipeline::CloseTables() {
@@ -187,6 +203,7 @@ PipelineSummary RunPipeline::Finish() {
   summary.p99_ms = ms[std::min(ms.size() - 1, static_cast<size_t>(0.99 * ms.size()))];
   summary.final_poses = final_poses.size();
   summary.recoveries = recoveries_;
+  if (loops_) summary.loops = loops_->stats();
   return summary;
 }
 
@@ -213,6 +230,17 @@ void RunPipeline::WriteGpsOutputs(const Trajectory& final_poses) const {
     wgs += line;
   }
   WriteText(run_.Path("trajectory_wgs84.csv"), wgs);
+  // loops.csv: every accepted loop closure, the relative pose it measured (IMU at t_a to IMU
+  // at t_b, in t_a's frame) and how far it moved the guess.
+  std::string loops = "t_a,t_b,x,y,z,qx,qy,qz,qw,correction_m\n";
+  for (const LoopConstraint& c : graph_.Loops()) {
+    const Eigen::Quaterniond q(c.T_a_b.rotation());
+    const Eigen::Vector3d& p = c.T_a_b.translation();
+    std::snprintf(line, sizeof line, "%.6f,%.6f,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.7f,%.4f\n",
+                  c.t_a, c.t_b, p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), q.w(), c.correction_m);
+    loops += line;
+  }
+  WriteText(run_.Path("loops.csv"), loops);
 }
 
 // map.pcd from the stored revolutions placed with the final poses.

@@ -24,6 +24,7 @@
 #include "estimator/estimator.h"
 #include "estimator/geodesy/local_enu.h"
 #include "estimator/gnss/gps_pose_graph.h"
+#include "estimator/loop/loop_closer.h"
 #include "estimator/mapping/map_builder.h"
 
 namespace galio {
@@ -50,6 +51,7 @@ struct PipelineSummary {
   bool gps_aligned = false;
   size_t final_poses = 0;  // in trajectory.tum
   int recoveries = 0;      // the odometry was re-anchored on the LiDAR (status "recovered")
+  LoopStats loops;         // loop closures searched, accepted (GPS runs)
 };
 
 class RunPipeline {
@@ -83,7 +85,7 @@ class RunPipeline {
 
  private:
   void AddToMap(const LidarScan& scan, double t);
-  void WriteRows(const ScanEstimate& e, double gps_ms, double map_ms);
+  void WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms, double map_ms);
   void CloseTables();
   void WriteGpsOutputs(const Trajectory& final_poses) const;
   void WriteMap(const Trajectory& poses);
@@ -94,6 +96,7 @@ class RunPipeline {
   const StagedDirectory& run_;
   Estimator estimator_;
   GpsPoseGraph graph_;
+  std::optional<LoopCloser> loops_;  // GPS runs with loop closure enabled
   std::optional<MapIngest> map_;  // when writing the map
   std::optional<LocalEnu> enu_;
   std::optional<DatasetOrigin> origin_;

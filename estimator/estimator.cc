@@ -213,6 +213,7 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   // 5. Map.
   if (accepted) last_accepted_t_ = scan.t_end;
   if (accepted && !map_rebuilt) UpdateMap(map_set, state_.T_world_imu);
+  last_map_features_ = std::move(map_set);
   TrimImu();
 
   out.state = state_;

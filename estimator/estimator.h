@@ -63,6 +63,9 @@ class Estimator {
   // first scan): Deskewer::Apply with it and t_ref = scan.t_end puts all the revolution's
   // points, not only the features, in the IMU frame at its end, for the map builder.
   const std::optional<ScanMotion>& last_motion() const { return last_motion_; }
+  // The last revolution's de-skewed map features in the IMU frame at its end (as they went into
+  // the local map when it was accepted), for loop closure's keyframes.
+  const FeatureCloud& last_map_features() const { return last_map_features_; }
 
  private:
   bool Initialize(const LidarScan& scan, ScanEstimate* out);
@@ -98,6 +101,7 @@ class Estimator {
   bool initialized_ = false;
   NavState state_;
   std::optional<ScanMotion> last_motion_;  // the de-skew motion of the last revolution
+  FeatureCloud last_map_features_;         // and its map features (body frame)
   std::optional<NavState> previous_state_;  // the state one scan earlier (velocity, CV model)
   int bootstrap_scans_ = 0;
   double last_accepted_t_ = 0;  // [s] the last registration the gate let through

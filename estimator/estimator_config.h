@@ -10,6 +10,7 @@
 #include "estimator/imu/imu_noise.h"
 #include "estimator/initialization/gravity_alignment.h"
 #include "estimator/initialization/relevel.h"
+#include "estimator/loop/loop_closer.h"
 #include "estimator/mapping/map_builder.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/recovery/lockout_detector.h"
@@ -45,6 +46,7 @@ struct EstimatorConfig {
   VoxelMapConfig map;
   WindowConfig window;
   GpsFusionConfig gps;            // GPS pose graph (galio estimate without --no-gps)
+  LoopClosureConfig loop;         // loop closures in the GPS pose graph
   MapBuilderConfig map_output;    // the saved map (map.pcd)
 
   template <class V>
@@ -80,6 +82,7 @@ struct EstimatorConfig {
     v.Group("map", &map);
     v.Group("window", &window);
     v.Group("gps", &gps);
+    v.Group("loop", &loop);
     v.Group("map_output", &map_output);
   }
 };

@@ -293,6 +293,98 @@ TEST(GpsPoseGraph, ARecoveryStepIsNotBelieved) {
   EXPECT_LT(recovered, 0.5 * tracking);
 }
 
+// Two laps of the stadium with an odometry that turns 0.003 deg and climbs 0.2 mm per
+// revolution more than the truth (0.5 m of height after the first lap, as a slightly wrong
+// gravity gives), and fixes that wander together by 1.5 m. Loop closures between the laps
+// (their relative poses exact here) make the two passes agree, which neither the fixes (too
+// coarse) nor the odometry (drifted) can.
+double PassDisagreement(bool with_loops) {
+  const std::vector<StampedPose> truth = Stadium(290);  // two laps of 143 s
+  const Eigen::Vector3d lever(0, 0, 0.3);
+  GpsPoseGraph graph(GpsFusionConfig(), lever);
+  graph.SetStartHeight(1.5);
+  std::mt19937 rng(23);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const Eigen::Vector2d bias(-1.0, 1.1);
+  Eigen::Isometry3d T_odom = truth.front().T_world_body;
+  std::vector<std::pair<size_t, size_t>> pairs;  // (first lap, second lap)
+  for (size_t i = 0; i < truth.size(); ++i) {
+    const double t = truth[i].t;
+    if (i > 0) {
+      Eigen::Isometry3d step = truth[i - 1].T_world_body.inverse() * truth[i].T_world_body;
+      step.translation().z() += 0.0002;
+      T_odom = T_odom * Yaw(0.003 * M_PI / 180, Eigen::Vector3d::Zero()) * step;
+    }
+    graph.AddOdometry(t, T_odom);
+    if (t > 150 && i % 50 == 0) {  // every 5 s of the second lap: the first lap's nearest pose
+      size_t best = 0;
+      for (size_t j = 0; j < 1430; ++j) {
+        if ((truth[j].T_world_body.translation() - truth[i].T_world_body.translation()).norm() <
+            (truth[best].T_world_body.translation() - truth[i].T_world_body.translation()).norm()) {
+          best = j;
+        }
+      }
+      pairs.push_back({best, i});
+      if (with_loops) {
+        LoopConstraint loop;
+        loop.t_a = truth[best].t;
+        loop.t_b = t;
+        loop.T_a_b = truth[best].T_world_body.inverse() * truth[i].T_world_body;
+        loop.sqrt_information.diagonal() << Eigen::Vector3d::Constant(1 / 0.05),
+            Eigen::Vector3d::Constant(1 / (0.1 * M_PI / 180));
+        graph.AddLoop(loop);
+      }
+    }
+    if (i % 10 != 0) continue;
+    GpsMeasurement m;
+    m.t = t;
+    m.p_enu = truth[i].T_world_body * lever +
+              Eigen::Vector3d(bias.x() + 0.5 * unit(rng), bias.y() + 0.5 * unit(rng), 3 * unit(rng));
+    m.sigma_m << 1.8, 1.8, 4.5;
+    graph.AddFix(m);
+  }
+  EXPECT_TRUE(graph.aligned());
+  graph.Finish();
+  const Trajectory fused = graph.Poses();
+  // How far the second pass sits from where the first says the same place is.
+  double error = 0;
+  for (const auto& [a, b] : pairs) {
+    const Eigen::Vector3d d_fused = fused[b].T_world_body.translation() - fused[a].T_world_body.translation();
+    const Eigen::Vector3d d_truth = truth[b].T_world_body.translation() - truth[a].T_world_body.translation();
+    error += (d_fused - d_truth).norm();
+  }
+  return error / pairs.size();
+}
+
+TEST(GpsPoseGraph, LoopClosuresMakeTheTwoPassesAgree) {
+  const double without = PassDisagreement(false), with = PassDisagreement(true);
+  std::printf("second lap against the first: %.3f m apart without loop closures, %.3f m with\n",
+              without, with);
+  // Loops of 5 cm sigma every 25 m: the passes agree to centimetres; without them the height
+  // the odometry gained over a lap stays, and the fixes only bound the heading's wander.
+  EXPECT_LT(with, 0.05);
+  EXPECT_LT(with, 0.2 * without);
+}
+
+TEST(GpsPoseGraph, ALoopNeedsTwoRevolutionsInOrder) {
+  GpsPoseGraph graph(GpsFusionConfig(), Eigen::Vector3d::Zero());
+  graph.AddOdometry(0.0, Eigen::Isometry3d::Identity());
+  graph.AddOdometry(0.1, Eigen::Isometry3d::Identity());
+  LoopConstraint loop;
+  loop.t_a = 0.0;
+  loop.t_b = 0.05;  // no revolution then
+  EXPECT_THROW(graph.AddLoop(loop), std::invalid_argument);
+  loop.t_a = 0.1;
+  loop.t_b = 0.0;
+  EXPECT_THROW(graph.AddLoop(loop), std::invalid_argument);
+  loop.t_a = 0.0;
+  loop.t_b = 0.1;
+  EXPECT_NO_THROW(graph.AddLoop(loop));
+  EXPECT_EQ(graph.Loops().size(), 1u);
+  EXPECT_TRUE(graph.PoseAt(0.1));
+  EXPECT_FALSE(graph.PoseAt(0.05));
+}
+
 // The estimator re-levels its frame about the current position once it finds the frame
 // tilted: every pose so far is turned, so the first pose moves in the odometry frame. Its ENU
 // height is what is known (the start on the road), and the graph keeps it there.

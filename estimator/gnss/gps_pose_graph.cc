@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
 #include <ceres/ceres.h>
 
@@ -75,6 +76,35 @@ size_t GpsPoseGraph::FirstNodeAtOrAfter(double t) const {
   const auto it = std::lower_bound(nodes_.begin(), nodes_.end(), t,
                                    [](const std::unique_ptr<Node>& n, double v) { return n->t < v; });
   return static_cast<size_t>(it - nodes_.begin());
+}
+
+size_t GpsPoseGraph::NodeAt(double t) const {
+  const size_t i = FirstNodeAtOrAfter(t - 1e-9);
+  return i < nodes_.size() && std::abs(nodes_[i]->t - t) <= 1e-9 ? i : nodes_.size();
+}
+
+std::optional<Eigen::Isometry3d> GpsPoseGraph::PoseAt(double t) const {
+  const size_t i = NodeAt(t);
+  if (i == nodes_.size()) return std::nullopt;
+  return NodePose(i);
+}
+
+void GpsPoseGraph::AddLoop(const LoopConstraint& loop) {
+  const size_t a = NodeAt(loop.t_a), b = NodeAt(loop.t_b);
+  if (a == nodes_.size() || b == nodes_.size() || !(a < b)) {
+    throw std::invalid_argument("GpsPoseGraph::AddLoop: times " + std::to_string(loop.t_a) +
+                                " and " + std::to_string(loop.t_b) +
+                                " are not two revolutions in order");
+  }
+  loops_.push_back({a, b, loop});
+  if (alignment_) Optimize(FirstNodeAtOrAfter(nodes_.back()->t - config_.horizon_s),
+                           config_.max_iterations);
+}
+
+std::vector<LoopConstraint> GpsPoseGraph::Loops() const {
+  std::vector<LoopConstraint> out;
+  for (const Loop& l : loops_) out.push_back(l.constraint);
+  return out;
 }
 
 GpsPoseGraph::Attachment GpsPoseGraph::Attach(double t) const {
@@ -238,7 +268,19 @@ void GpsPoseGraph::Optimize(size_t first_free, int iterations) {
           nullptr, nodes_[i]->x);
     }
   }
+  // Loops into the free poses; an older end already held is held here too.
   int n_fixes = 0;
+  for (const Loop& loop : loops_) {
+    if (loop.b < first_free) continue;
+    if (loop.a < first) {
+      problem.AddParameterBlock(nodes_[loop.a]->x, kPoseSize, &manifold);
+      problem.SetParameterBlockConstant(nodes_[loop.a]->x);
+    }
+    problem.AddResidualBlock(
+        RelativePoseFactor::Create(loop.constraint.T_a_b, loop.constraint.sqrt_information),
+        new ceres::CauchyLoss(config_.loss_scale), nodes_[loop.a]->x, nodes_[loop.b]->x);
+    ++n_fixes;
+  }
   for (size_t k = 0; k < fixes_.size(); ++k) {
     if (fixes_[k].verdict != FixVerdict::kAccepted) continue;
     const Attachment& a = attachments_[k];

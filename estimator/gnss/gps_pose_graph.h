@@ -18,6 +18,8 @@
 //    metres, the velocities do not, so they hold the trajectory's speed and course where the
 //    odometry slips along a featureless road. A fix with a velocity re-optimises the graph
 //    even when its position is rejected, so the gate's prediction follows.
+//  - Loop closures (loop_closer.h) tie two revolutions' poses with a relative pose under a
+//    robust loss: the pass of a street driven twice then agrees with the first.
 //  - Finish() optimises the whole drive once more: the poses the map is built from.
 // A fix at time t is attached to the first pose at or after t, with the odometry's motion
 // between the two folded into the lever arm.
@@ -33,6 +35,7 @@
 #include "estimator/common/stamped_pose.h"
 #include "estimator/gnss/gps_measurement.h"
 #include "estimator/gnss/yaw_alignment.h"
+#include "estimator/loop/loop_closer.h"
 
 namespace galio {
 
@@ -66,8 +69,12 @@ struct GpsFusionConfig {
   // SetStartHeight().
   // Then each pose also keeps the odometry's height and tilt (gravity is known to the
   // LiDAR-inertial odometry, not to horizontal fixes), within these sigmas.
+  // The height's is loose: thousands of such priors together would hold the odometry's
+  // height profile, its drift included, stiffer than any loop closure could bend it
+  // (industrial seed 1: 0.1 m left the passes of a street 0.3 m apart in height, SE(3) mean
+  // 0.10 m; 1 m lets the loops level them, 0.03 m). The odometry's steps carry the shape.
   bool use_height = false;
-  double height_sigma_m = 0.1;     // [m]
+  double height_sigma_m = 1.0;     // [m]
   double tilt_sigma_deg = 0.05;    // [deg]
   double gate_chi2 = 13.82;  // 2 dof (3 with use_height: 16.27) at 99.9 %: reject above [-]
   double prediction_sigma_m = 0.3;       // floor of the predicted antenna's sigma [m]
@@ -178,6 +185,10 @@ class GpsPoseGraph {
   // The odometry frame changed (x_new = T x_old, e.g. re-levelled): the stored odometry poses
   // follow, so the increments stay those of one frame.
   void TransformOdometry(const Eigen::Isometry3d& T);
+  // A relative pose between two revolutions given to AddOdometry (their exact times); throws
+  // std::invalid_argument for a time that is not a revolution's. Re-optimises the recent poses
+  // once aligned.
+  void AddLoop(const LoopConstraint& loop);
   // Re-optimises the whole drive (call once at the end).
   void Finish();
 
@@ -186,6 +197,9 @@ class GpsPoseGraph {
   // Every pose as the graph holds it now (ENU once aligned).
   Trajectory Poses() const;
   Eigen::Isometry3d LatestPose() const;
+  // The pose of the revolution at exactly time t, nullopt when there is none.
+  std::optional<Eigen::Isometry3d> PoseAt(double t) const;
+  std::vector<LoopConstraint> Loops() const;
   const std::vector<FixRecord>& fixes() const { return fixes_; }
   int accepted() const { return accepted_; }
   int rejected() const { return rejected_; }
@@ -193,6 +207,12 @@ class GpsPoseGraph {
 
  private:
   struct Node;
+  struct Loop {
+    size_t a = 0, b = 0;  // nodes, a < b
+    LoopConstraint constraint;
+  };
+  // The node at exactly time t, or nodes_.size().
+  size_t NodeAt(double t) const;
   struct Attachment {
     size_t node = 0;
     Eigen::Vector3d lever_arm = Eigen::Vector3d::Zero();  // antenna in the node's IMU frame
@@ -214,6 +234,7 @@ class GpsPoseGraph {
   std::vector<std::unique_ptr<Node>> nodes_;
   std::vector<FixRecord> fixes_;
   std::vector<Attachment> attachments_;  // per fix
+  std::vector<Loop> loops_;
   std::optional<YawAlignment> alignment_;
   double start_height_m_ = 0;
   double travelled_m_ = 0;
