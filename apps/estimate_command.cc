@@ -12,6 +12,7 @@
 #include "apps/run_pipeline.h"
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/staged_directory.h"
+#include "estimator/frontend/feature_extraction.h"
 
 namespace galio {
 
@@ -53,20 +54,36 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   if (o.duration_s > 0) {
     while (n > 0 && dataset.scans()[n - 1].t_end > dataset.scans().front().t_start + o.duration_s) --n;
   }
-  // Revolution i + 1 is read and decoded on another thread while revolution i is processed.
-  auto load = [&dataset](size_t i) {
-    return std::async(std::launch::async, [&dataset, i] { return dataset.LoadScan(i); });
+  // Revolution i + 1 is read, decoded and its features extracted on another thread while
+  // revolution i is processed: the front end needs nothing of the state. One load runs at a
+  // time, so one extractor serves them all.
+  struct Loaded {
+    LidarScan scan;
+    ScanFeatures features;
+    double frontend_ms = 0;
   };
-  std::future<LidarScan> next;
+  FeatureExtractor extractor(config.features);
+  auto load = [&dataset, &extractor](size_t i) {
+    return std::async(std::launch::async, [&dataset, &extractor, i] {
+      Loaded l;
+      l.scan = dataset.LoadScan(i);
+      const auto t0 = std::chrono::steady_clock::now();
+      extractor.Extract(l.scan, &l.features);
+      l.frontend_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      return l;
+    });
+  };
+  std::future<Loaded> next;
   if (n > 0) next = load(0);
   for (size_t i = 0; i < n; ++i) {
-    const LidarScan scan = next.get();
+    const Loaded loaded = next.get();
     if (i + 1 < n) next = load(i + 1);
+    const LidarScan& scan = loaded.scan;
     // The IMU up to (and one sample past) the scan's last firing.
     while (next_imu < imu.size() && (next_imu == 0 || imu[next_imu - 1].t < scan.t_end)) {
       pipeline.AddImu(imu[next_imu++]);
     }
-    pipeline.AddScan(scan);
+    pipeline.AddScan(scan, loaded.features, loaded.frontend_ms);
     bar.Update("scans", static_cast<double>(i + 1) / n);
   }
   bar.Finish();

@@ -145,9 +145,6 @@ void Run(const RunOptions& o) {
     Stage(1, "dataset: simulated " + data.scene + " seed " + std::to_string(data.seed) +
                  Format(": %.1f s, %.0f m, %.0f revolutions in %.1f s", s.simulated_s,
                         s.route_length_m, s.revolutions, data.wall_s));
-    if (!s.render_error.empty()) {
-      std::fprintf(stderr, "warning: dataset pictures not rendered: %s\n", s.render_error.c_str());
-    }
   } else {
     Stage(1, std::string("dataset: ") +
                  (data.source == RunDataset::Source::kReused
@@ -162,7 +159,8 @@ void Run(const RunOptions& o) {
   // of the odometry and feeds nothing back into the estimator, so the estimator's own poses
   // are, bit for bit, what it gives with the GPS off (run_cli_test checks this against
   // `galio estimate --no-gps`): the baseline is taken from them instead of computed twice.
-  // Meanwhile the second core renders the scene for the figures.
+  // Meanwhile the second core renders the scene for the figures and, for a dataset simulated
+  // here, the dataset's own pictures.
   EstimateOptions estimate;
   estimate.dataset = data.dir;
   estimate.sets = config.estimator_sets;
@@ -172,8 +170,18 @@ void Run(const RunOptions& o) {
   estimate.no_gps = false;
   const std::string figure_scene = data.source == RunDataset::Source::kGiven ? data.scene : o.scene;
   SceneView scene_view;
+  std::string pictures_error;
   std::future<void> scene_future = std::async(std::launch::async, [&] {
-    scene_view = RenderSceneView(figure_scene, data.seed);
+    try {
+      const Scene scene = LoadScene(figure_scene, data.seed);
+      scene_view = RenderSceneView(scene);
+      if (data.source == RunDataset::Source::kSimulated) {
+        pictures_error = RenderDatasetPicturesOf(data.dir, scene);
+      }
+    } catch (const std::exception& e) {
+      scene_view.error = e.what();
+      if (data.source == RunDataset::Source::kSimulated) pictures_error = e.what();
+    }
     // The scene and the renderer's buffers were freed into this thread's own malloc arena,
     // which glibc keeps for reuse; handing it back to the system takes the estimator's peak
     // memory down by about 170 MB.
@@ -199,6 +207,9 @@ void Run(const RunOptions& o) {
                Format(": %.0f poses, the full system's odometry before the GPS graph",
                       ours.revolutions));
   scene_future.get();
+  if (!pictures_error.empty()) {
+    std::fprintf(stderr, "warning: dataset pictures not rendered: %s\n", pictures_error.c_str());
+  }
 
   // 4. The raw fixes, over the span the estimators processed.
   const double end_t = o.duration_s > 0 && !dataset.scans().empty()

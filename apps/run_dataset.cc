@@ -10,7 +10,10 @@
 #include <map>
 #include <thread>
 
+#include "drivers/dataset/dataset_reader.h"
+#include "drivers/files/tum_io.h"
 #include "estimator/common/params_yaml.h"
+#include "sim/dataset_pictures.h"
 
 namespace galio {
 namespace {
@@ -139,7 +142,7 @@ RunDataset PrepareRunDataset(const RunDatasetRequest& r) {
     request.duration_s = r.duration_s;
     request.config = r.sim;
     request.out_dir = r.staged;
-    request.render = true;
+    request.render = false;  // RenderDatasetPicturesOf, beside the estimator
     request.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     out.simulation = RunSimulation(request, {});
     ReadMeta(*LoadYaml(fs::path(r.staged) / "meta.yaml"), &out);
@@ -148,6 +151,20 @@ RunDataset PrepareRunDataset(const RunDatasetRequest& r) {
   }
   out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return out;
+}
+
+std::string RenderDatasetPicturesOf(const std::string& dir, const Scene& scene) {
+  try {
+    const DatasetReader dataset(dir);
+    const Trajectory truth = ReadTum(dataset.Path("ground_truth.tum"));
+    LidarScan scan;
+    if (!dataset.scans().empty()) scan = dataset.LoadScan(dataset.scans().size() / 3);
+    RenderDatasetPictures(scene, truth, scan, dataset.Path("scene_top.png"),
+                          dataset.Path("lidar_scan.png"));
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
 }
 
 void WriteRunRecord(const std::string& path, const RunDatasetRequest& r) {

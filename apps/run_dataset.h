@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "sim/scene.h"
 #include "sim/simulation.h"
 
 namespace galio {
@@ -20,6 +21,9 @@ struct RunDatasetRequest {
   std::string staged;   // where a simulated or carried-over dataset goes (staging/dataset)
 };
 
+// A simulated dataset comes without its pictures (scene_top.png, lidar_scan.png): rendering
+// them on the CPU takes seconds, which `galio run` spends on its second core while the
+// estimator runs (RenderDatasetPicturesOf) instead of before it.
 struct RunDataset {
   enum class Source { kSimulated, kReused, kGiven };
   Source source = Source::kSimulated;
@@ -34,6 +38,11 @@ struct RunDataset {
 
 // Throws ConfigError for a given folder that is not a dataset, and what RunSimulation throws.
 RunDataset PrepareRunDataset(const RunDatasetRequest& request);
+
+// The pictures `galio simulate` draws, into the dataset folder `dir` of the scene: the view
+// from above with the route and the driven truth, and the revolution a third into the drive.
+// Returns what went wrong ("" when both were written); never throws (pictures are for people).
+std::string RenderDatasetPicturesOf(const std::string& dir, const Scene& scene);
 
 // DIR/run.yaml: the request a run was made from, so that a later run can tell whether the
 // dataset in DIR is the one it would simulate.

@@ -100,16 +100,26 @@ void PositionErrorPlot(const RunEvaluation& ev, const std::string& path) {
 
 }  // namespace
 
-SceneView RenderSceneView(const std::string& scene, uint64_t seed) {
+SceneView RenderSceneView(const Scene& scene) {
   SceneView out;
   try {
     TopViewOptions options;
     options.scale_bar = false;  // the figure draws its own
-    out.view = RenderTopView(LoadScene(scene, seed), {}, options);
+    out.view = RenderTopView(scene, {}, options);
   } catch (const std::exception& e) {
     out.error = e.what();
   }
   return out;
+}
+
+SceneView RenderSceneView(const std::string& scene, uint64_t seed) {
+  try {
+    return RenderSceneView(LoadScene(scene, seed));
+  } catch (const std::exception& e) {
+    SceneView out;
+    out.error = e.what();
+    return out;
+  }
 }
 
 RunFigures WriteRunFigures(const RunFigureInput& in) {

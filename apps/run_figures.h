@@ -23,6 +23,7 @@ struct SceneView {
 };
 // Never throws: a scene that cannot be loaded or rendered is an error in the result.
 SceneView RenderSceneView(const std::string& scene, uint64_t seed);
+SceneView RenderSceneView(const Scene& scene);
 
 struct RunFigureInput {
   std::string scene;  // for the top view: scene name or YAML path, with its seed

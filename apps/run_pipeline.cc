@@ -73,6 +73,17 @@ void RunPipeline::AddFix(const GnssFix& fix) {
 }
 
 std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
+  SetStartHeight(scan);
+  return AfterEstimate(scan, estimator_.AddScan(scan));
+}
+
+std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan, const ScanFeatures& features,
+                                                 double frontend_ms) {
+  SetStartHeight(scan);
+  return AfterEstimate(scan, estimator_.AddScan(scan, features, frontend_ms));
+}
+
+void RunPipeline::SetStartHeight(const LidarScan& scan) {
   if (options_.use_gps && !start_height_set_) {
     // The odometry frame starts at the first IMU pose; with the ENU origin declared at the
     // start point on the road its height is the IMU's above the road.
@@ -81,7 +92,10 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
     graph_.SetStartHeight(options_.origin_on_road ? h.value_or(0.0) : options_.start_height_m);
     start_height_set_ = true;
   }
-  std::optional<ScanEstimate> e = estimator_.AddScan(scan);
+}
+
+std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
+                                                       std::optional<ScanEstimate> e) {
   if (!e) return e;
   if (e->status == EstimatorStatus::kRecovered) ++recoveries_;
   if (e->frame_change) {  // re-levelled: the earlier poses move with the map

@@ -71,6 +71,9 @@ class RunPipeline {
   void AddFix(const GnssFix& fix);
   // One revolution: estimator, pose graph, map; a row in timing.csv and status.csv.
   std::optional<ScanEstimate> AddScan(const LidarScan& scan);
+  // The same with its features extracted already (Estimator::AddScan's second form).
+  std::optional<ScanEstimate> AddScan(const LidarScan& scan, const ScanFeatures& features,
+                                      double frontend_ms);
   // The final whole-drive optimisation and every output file. Throws std::runtime_error when
   // the estimator never initialised or a file cannot be written.
   PipelineSummary Finish();
@@ -84,6 +87,9 @@ class RunPipeline {
   size_t pending_fixes() const { return pending_fixes_.size(); }
 
  private:
+  // What both AddScan forms do once the estimator has run.
+  std::optional<ScanEstimate> AfterEstimate(const LidarScan& scan, std::optional<ScanEstimate> e);
+  void SetStartHeight(const LidarScan& scan);
   void AddToMap(const LidarScan& scan, double t);
   void WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms, double map_ms);
   void CloseTables();

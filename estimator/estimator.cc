@@ -77,18 +77,23 @@ void Estimator::AddImu(const ImuSample& sample) {
 }
 
 std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
+  // 1. Front end on the raw scan.
   const auto t0 = Clock::now();
+  ScanFeatures features;
+  extractor_.Extract(scan, &features);
+  return AddScan(scan, features, Ms(t0, Clock::now()));
+}
+
+std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const ScanFeatures& features,
+                                               double frontend_ms) {
+  const auto t_frontend = Clock::now();
   ScanEstimate out;
   out.t = scan.t_end;
   if (!initialized_) {
-    if (!Initialize(scan, &out)) return std::nullopt;
-    out.total_ms = Ms(t0, Clock::now());
+    if (!Initialize(scan, features, &out)) return std::nullopt;
+    out.total_ms = frontend_ms + Ms(t_frontend, Clock::now());
     return out;
   }
-  // 1. Front end on the raw scan.
-  ScanFeatures features;
-  extractor_.Extract(scan, &features);
-  const auto t_frontend = Clock::now();
 
   // 2. Predict, de-skew along the predicted motion.
   NavState predicted;
@@ -230,14 +235,14 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan) {
   out.surfaces = static_cast<int>(registration_set.surfaces.size());
   out.ground = static_cast<int>(registration_set.ground.size());
   for (int c : reg.correspondences) out.correspondences += c;
-  out.frontend_ms = Ms(t0, t_frontend);
+  out.frontend_ms = frontend_ms;
   out.registration_ms = Ms(t_frontend, t_registered);
   out.window_ms = Ms(t_registered, t_window);
-  out.total_ms = Ms(t0, Clock::now());
+  out.total_ms = frontend_ms + Ms(t_frontend, Clock::now());
   return out;
 }
 
-bool Estimator::Initialize(const LidarScan& scan, ScanEstimate* out) {
+bool Estimator::Initialize(const LidarScan& scan, const ScanFeatures& features, ScanEstimate* out) {
   state_ = NavState();
   state_.t = scan.t_end;
   if (config_.use_imu) {
@@ -253,8 +258,6 @@ bool Estimator::Initialize(const LidarScan& scan, ScanEstimate* out) {
     }
   }
   // The first revolution seeds the map; at rest it needs no de-skew.
-  ScanFeatures features;
-  extractor_.Extract(scan, &features);
   FeatureCloud registration_set, map_set;
   last_motion_ = ScanMotion::Static(state_.T_world_imu, scan.t_start, scan.t_end);
   DeskewFeatures(features, *last_motion_, scan.t_end, &registration_set, &map_set);

@@ -55,6 +55,12 @@ class Estimator {
   void AddImu(const ImuSample& sample);
   // Processes one revolution; nullopt while the estimator cannot initialise yet.
   std::optional<ScanEstimate> AddScan(const LidarScan& scan);
+  // The same with the revolution's features already extracted by a FeatureExtractor with this
+  // config's `features` (e.g. on another thread while the previous revolution is processed:
+  // the front end needs nothing of the state). frontend_ms: what extracting took [ms], counted
+  // in the revolution's time as if done here.
+  std::optional<ScanEstimate> AddScan(const LidarScan& scan, const ScanFeatures& features,
+                                      double frontend_ms);
 
   bool initialized() const { return initialized_; }
   const NavState& state() const { return state_; }
@@ -68,7 +74,7 @@ class Estimator {
   const FeatureCloud& last_map_features() const { return last_map_features_; }
 
  private:
-  bool Initialize(const LidarScan& scan, ScanEstimate* out);
+  bool Initialize(const LidarScan& scan, const ScanFeatures& features, ScanEstimate* out);
   // Body motion over [scan.t_start, scan.t_end] and the predicted state at scan.t_end.
   ScanMotion PredictMotion(const LidarScan& scan, NavState* predicted) const;
   // Features in the IMU frame at scan.t_end: for registration, and the denser set for the map.

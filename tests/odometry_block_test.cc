@@ -11,6 +11,7 @@
 #include "drivers/files/tum_io.h"
 #include "estimator/estimator.h"
 #include "estimator/evaluation/trajectory_metrics.h"
+#include "estimator/frontend/feature_extraction.h"
 #include "sim/simulation.h"
 
 namespace galio {
@@ -45,10 +46,14 @@ class OdometryBlockTest : public ::testing::Test {
     delete dir_;
   }
 
+  // With external_frontend, each revolution's features are extracted outside the estimator
+  // (as `galio estimate` does on its loader thread) and handed in.
   static Trajectory Run(const EstimatorConfig& config, const std::string& name = "data",
-                        const ImuFault& fault = {}, int* recoveries = nullptr) {
+                        const ImuFault& fault = {}, int* recoveries = nullptr,
+                        bool external_frontend = false) {
     const DatasetReader data((*dir_ / name).string());
     Estimator estimator(config, data.info().T_imu_lidar);
+    FeatureExtractor extractor(config.features);
     Trajectory out;
     size_t next = 0;
     for (size_t i = 0; i < data.scans().size(); ++i) {
@@ -58,7 +63,15 @@ class OdometryBlockTest : public ::testing::Test {
         if (s.t >= fault.t_start && s.t < fault.t_end) s.accel += fault.accel;
         estimator.AddImu(s);
       }
-      if (auto e = estimator.AddScan(scan)) {
+      std::optional<ScanEstimate> e;
+      if (external_frontend) {
+        ScanFeatures features;
+        extractor.Extract(scan, &features);
+        e = estimator.AddScan(scan, features, 0.0);
+      } else {
+        e = estimator.AddScan(scan);
+      }
+      if (e) {
         out.push_back({e->t, e->state.T_world_imu});
         if (recoveries && e->status == EstimatorStatus::kRecovered) ++*recoveries;
       }
@@ -88,6 +101,18 @@ TEST_F(OdometryBlockTest, LidarInertialDriftIsBounded) {
   // of that size stays within ~5 cm; 0.2 % of the distance allows for the heading error the
   // gyro noise (7 mdps/sqrt(Hz)) and the map leave. Failing this means the estimator drifts.
   EXPECT_LT(r.position_error_m.max, 0.05 + 0.002 * path);
+}
+
+TEST_F(OdometryBlockTest, FeaturesExtractedOutsideGiveTheSamePoses) {
+  const Trajectory inside = Run(EstimatorConfig());
+  const Trajectory outside = Run(EstimatorConfig(), "data", {}, nullptr, true);
+  ASSERT_EQ(inside.size(), outside.size());
+  ASSERT_GT(inside.size(), 350u);
+  for (size_t i = 0; i < inside.size(); ++i) {
+    ASSERT_EQ(inside[i].t, outside[i].t);
+    // Bit for bit: the front end reads nothing of the state.
+    ASSERT_TRUE(inside[i].T_world_body.matrix() == outside[i].T_world_body.matrix()) << "pose " << i;
+  }
 }
 
 TEST_F(OdometryBlockTest, RecoversFromAnImuFault) {

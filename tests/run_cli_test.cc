@@ -67,6 +67,14 @@ TEST_F(RunCli, ShortBlockDriveWritesReportMetricsAndFigures) {
     EXPECT_GT(fs::file_size(out / png), 1000u) << png;
   }
   EXPECT_TRUE(fs::is_regular_file(out / "dataset" / "meta.yaml"));
+  // The dataset's own pictures, drawn beside the estimator rather than by the simulation.
+  // Pictures need EGL; a machine without it gets a warning instead (as from `galio simulate`).
+  if (r.output.find("dataset pictures not rendered") == std::string::npos) {
+    for (const char* png : {"scene_top.png", "lidar_scan.png"}) {
+      EXPECT_TRUE(fs::is_regular_file(out / "dataset" / png)) << png;
+      EXPECT_GT(fs::file_size(out / "dataset" / png), 1000u) << png;
+    }
+  }
   EXPECT_TRUE(fs::is_regular_file(out / "ours" / "trajectory.tum"));
   EXPECT_TRUE(fs::is_regular_file(out / "lidar_inertial" / "trajectory.tum"));
 
