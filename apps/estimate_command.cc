@@ -110,6 +110,7 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   summary.gps_used = s.gps_used;
   summary.gps_rejected = s.gps_rejected;
   summary.gps_aligned = s.gps_aligned;
+  summary.loops_closed = s.loops.accepted;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }

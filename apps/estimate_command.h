@@ -29,6 +29,7 @@ struct EstimateSummary {
   double median_ms = 0, p99_ms = 0;  // per revolution
   int gps_fixes = 0, gps_used = 0, gps_rejected = 0;
   bool gps_aligned = false;
+  int loops_closed = 0;  // loop closures the GPS pose graph took
 };
 
 // Throws ConfigError for bad options or config, std::runtime_error for bad input data.

@@ -197,8 +197,8 @@ void Run(const RunOptions& o) {
   Stage(2, std::string(kOursName) +
                Format(": %.0f revolutions in %.1f s (%.1fx real time)", ours.revolutions,
                       ours.wall_s, data_s / ours.wall_s) +
-               Format("; GPS %.0f fixes, %.0f fused, %.0f rejected", ours.gps_fixes, ours.gps_used,
-                      ours.gps_rejected) +
+               Format("; GPS %.0f fixes, %.0f fused, %.0f rejected; %.0f loops closed",
+                      ours.gps_fixes, ours.gps_used, ours.gps_rejected, ours.loops_closed) +
                (ours.gps_aligned ? "" : "; never aligned to ENU"));
   std::filesystem::create_directories(run.Path("lidar_inertial"));
   std::filesystem::copy_file(run.Path("ours/trajectory_odometry.tum"),
@@ -281,6 +281,7 @@ void Run(const RunOptions& o) {
   report.gps_fixes = static_cast<int>(input.gps_fixes_enu.size());
   report.gps_used = ours.gps_used;
   report.gps_rejected = ours.gps_rejected;
+  report.loops_closed = ours.loops_closed;
   report.gps_mean_error_en_m = ev.gps_mean_error_en_m;
   report.figures = figures.written;
   report.config = ConfigPairs(config.params, data.source != RunDataset::Source::kGiven);
@@ -295,8 +296,10 @@ void Run(const RunOptions& o) {
       "\n%s: %.1fx real time (%.1f s of data in %.1f s), %.1f ms median, %.1f ms p99 per "
       "revolution\n",
       kOursName, data_s / ours.wall_s, data_s, ours.wall_s, ours.median_ms, ours.p99_ms);
-  std::printf("GPS: %zu fixes in the data, %d fused, %d rejected; peak memory %.0f MB\n",
-              input.gps_fixes_enu.size(), ours.gps_used, ours.gps_rejected, *report.peak_memory_mb);
+  std::printf("GPS: %zu fixes in the data, %d fused, %d rejected; %d loops closed; peak memory "
+              "%.0f MB\n",
+              input.gps_fixes_enu.size(), ours.gps_used, ours.gps_rejected, ours.loops_closed,
+              *report.peak_memory_mb);
   if (ev.gps_mean_error_en_m) {
     std::printf("the fixes' mean error over the drive (their common offset, in every absolute "
                 "position fused from them): %.2f m east, %.2f m north, %.2f m horizontally\n",

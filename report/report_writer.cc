@@ -128,6 +128,7 @@ std::string ReportMarkdown(const RunReport& r) {
     if (r.gps_fixes) o << "- fixes: " << *r.gps_fixes << "\n";
     if (r.gps_used) o << "- fused by the estimator: " << *r.gps_used << "\n";
     if (r.gps_rejected) o << "- rejected by the estimator: " << *r.gps_rejected << "\n";
+    if (r.loops_closed) o << "- loop closures (revisits registered against the first visit): " << *r.loops_closed << "\n";
     if (r.gps_mean_error_en_m) {
       std::snprintf(line, sizeof(line),
                     "- the fixes' mean error over the drive: %.2f m east, %.2f m north (%.2f m "
@@ -182,6 +183,7 @@ std::string MetricsJson(const RunReport& r) {
   o << ",\n  \"gps\": {\"fixes\": " << (r.gps_fixes ? std::to_string(*r.gps_fixes) : "null")
     << ", \"used\": " << (r.gps_used ? std::to_string(*r.gps_used) : "null")
     << ", \"rejected\": " << (r.gps_rejected ? std::to_string(*r.gps_rejected) : "null")
+    << ", \"loops_closed\": " << (r.loops_closed ? std::to_string(*r.loops_closed) : "null")
     << ", \"mean_error_en_m\": "
     << (r.gps_mean_error_en_m ? "[" + JsonNumber(r.gps_mean_error_en_m->x()) + ", " +
                                     JsonNumber(r.gps_mean_error_en_m->y()) + "]"

@@ -62,6 +62,7 @@ struct RunReport {
   std::optional<int> gps_fixes;          // valid fixes in the data
   std::optional<int> gps_used;           // fixes the estimator fused
   std::optional<int> gps_rejected;       // fixes the estimator refused (outlier gate)
+  std::optional<int> loops_closed;       // loop closures in the estimator's pose graph
   // The raw fixes' mean horizontal error (east, north) over the drive [m]: their common offset.
   std::optional<Eigen::Vector2d> gps_mean_error_en_m;
   std::vector<ReportFigure> figures;

@@ -34,6 +34,7 @@ RunReport Example() {
   r.gps_fixes = 60;
   r.gps_used = 55;
   r.gps_rejected = 3;
+  r.loops_closed = 12;
   return r;
 }
 
@@ -51,6 +52,8 @@ TEST(ReportWriterTablesTest, MarkdownHasTheFurtherTableAfterTheMainOne) {
             std::string::npos);
   EXPECT_NE(md.find("- peak memory: 812 MB"), std::string::npos) << md;
   EXPECT_NE(md.find("- fused by the estimator: 55"), std::string::npos) << md;
+  EXPECT_NE(md.find("- loop closures (revisits registered against the first visit): 12"),
+            std::string::npos) << md;
 }
 
 TEST(ReportWriterTablesTest, JsonCarriesTheTablesMemoryAndFusedFixes) {
@@ -65,15 +68,19 @@ TEST(ReportWriterTablesTest, JsonCarriesTheTablesMemoryAndFusedFixes) {
   EXPECT_TRUE(t["methods"][1]["rpe"].IsNull());
   EXPECT_DOUBLE_EQ(j["peak_memory_mb"].as<double>(), 812.4);
   EXPECT_EQ(j["gps"]["used"].as<int>(), 55);
+  EXPECT_EQ(j["gps"]["loops_closed"].as<int>(), 12);
 
   RunReport bare = Example();
   bare.more_tables.clear();
   bare.peak_memory_mb.reset();
   bare.gps_used.reset();
+  bare.loops_closed.reset();
   const YAML::Node k = YAML::Load(MetricsJson(bare));
   EXPECT_EQ(k["more_tables"].size(), 0u);
   EXPECT_TRUE(k["peak_memory_mb"].IsNull());
   EXPECT_TRUE(k["gps"]["used"].IsNull());
+  EXPECT_TRUE(k["gps"]["loops_closed"].IsNull());
+  EXPECT_EQ(ReportMarkdown(bare).find("loop closures"), std::string::npos);
   EXPECT_EQ(ReportMarkdown(bare).find("peak memory"), std::string::npos);
 }
 
