@@ -226,7 +226,10 @@ TEST(LoopCloser, RejectsBadConfigurations) {
   c.min_match_fraction = 1.5;
   EXPECT_THROW(LoopCloser{c}, ConfigError);
   c = LoopClosureConfig();
-  c.registration.correspondence.neighbor_radius_m = 2.0;  // beyond the submap's query radius
+  c.registration.correspondence.neighbor_radius_m = 3.0;  // beyond the submap's query radius
+  EXPECT_THROW(LoopCloser{c}, ConfigError);
+  c = LoopClosureConfig();
+  c.coarse_registration.correspondence.neighbor_radius_m = 3.0;
   EXPECT_THROW(LoopCloser{c}, ConfigError);
   EXPECT_NO_THROW(LoopCloser{LoopClosureConfig()});
 }

@@ -37,13 +37,18 @@ const char* LoopOutcomeName(LoopOutcome o) {
 }
 
 LoopCloser::LoopCloser(const LoopClosureConfig& config)
-    : config_(Checked(config)), registration_(config.registration) {
+    : config_(Checked(config)),
+      coarse_registration_(config.coarse_registration),
+      registration_(config.registration) {
   // Validated here so a bad submap configuration fails at construction, not at the first loop.
   VoxelMap check(config.submap);
-  if (config.registration.correspondence.neighbor_radius_m > config.submap.max_query_radius_m) {
-    throw ConfigError(
-        "LoopClosureConfig: registration.correspondence.neighbor_radius_m exceeds "
-        "submap.max_query_radius_m");
+  for (const auto& [name, r] : {std::pair<const char*, const ScanToMapConfig*>{
+                                    "coarse_registration", &config.coarse_registration},
+                                {"registration", &config.registration}}) {
+    if (r->correspondence.neighbor_radius_m > config.submap.max_query_radius_m) {
+      throw ConfigError(std::string("LoopClosureConfig: ") + name +
+                        ".correspondence.neighbor_radius_m exceeds submap.max_query_radius_m");
+    }
   }
 }
 
@@ -95,7 +100,9 @@ std::optional<LoopConstraint> LoopCloser::AddRevolution(double t, const Eigen::I
       const Eigen::Isometry3d T_c_now_guess = (*best_pose_at(kc.t)).inverse() * *T_best_now;
       const Eigen::Isometry3d guess = kc.T_odom_imu * T_c_now_guess;
       const FeatureCloud query = Thinned(features_body);
-      const ScanToMapResult reg = registration_.Register(query, guess, submap);
+      const ScanToMapResult coarse = coarse_registration_.Register(query, guess, submap);
+      ScanToMapResult reg;
+      if (coarse.success) reg = registration_.Register(query, coarse.T_world_imu, submap);
       last_outcome_ = Verify(reg, query, guess);
       if (last_outcome_ == LoopOutcome::kAccepted) {
         ++stats_.accepted;
@@ -147,7 +154,8 @@ LoopOutcome LoopCloser::Verify(const ScanToMapResult& reg, const FeatureCloud& f
   if (!reg.success || !reg.converged) return LoopOutcome::kFailed;
   const int matched = reg.correspondences[0] + reg.correspondences[1] + reg.correspondences[2];
   const size_t total = features.size();
-  if (total == 0 || matched < config_.min_match_fraction * static_cast<double>(total)) {
+  if (total == 0 || matched < config_.min_matches ||
+      matched < config_.min_match_fraction * static_cast<double>(total)) {
     return LoopOutcome::kFailed;
   }
   if (reg.degeneracy.degenerate ||

@@ -16,11 +16,13 @@
 //    alone may have drifted metres away from where the vehicle is).
 //  - Registration: the current revolution against a submap of the candidate and its
 //    submap_keyframes neighbours either side, placed at their odometry poses (locally
-//    consistent), from the guess the best poses give.
+//    consistent), from the guess the best poses give: first with wide matching gates
+//    (coarse_registration: the GPS graph's poses of two visits minutes apart can be metres
+//    apart, as the fixes wander), then with the odometry's own (registration) from there.
 //  - Verification, since a wrong loop bends the whole drive: the registration converged, fixes
-//    every translation direction to min_sigma_m, matches at least min_match_fraction of the
-//    features with a mean robust cost of at most max_mean_cost, and moved the guess by at most
-//    max_correction_m / max_correction_deg.
+//    every translation direction to min_sigma_m, matches at least min_matches and
+//    min_match_fraction of the features with a mean robust cost of at most max_mean_cost (all with the fine gates), and
+//    moved the guess by at most max_correction_m / max_correction_deg.
 // The constraint's sigmas are fixed (translation_sigma_m, rotation_sigma_deg) rather than the
 // registration's own information, which treats thousands of correlated points as independent
 // and claims sub-millimetre precision.
@@ -54,18 +56,37 @@ struct LoopClosureConfig {
   double min_path_m = 50.0;          // and at least this far back along the path [m]
   int submap_keyframes = 6;          // keyframes either side of the candidate in the submap [-]
   double min_sigma_m = 0.02;         // the registration must fix every direction this well [m]
-  double min_match_fraction = 0.5;   // of the current revolution's features [-]
-  double max_mean_cost = 1.0;        // robust cost per match, in sigmas squared / 2 [-]
-  double max_correction_m = 2.0;     // registered minus guessed position at most [m]
+  // The submap covers the few tens of metres of road around the candidate: in the open harbor
+  // half to two thirds of a revolution's features lie beyond it even at the right pose.
+  double min_match_fraction = 0.25;  // of the current revolution's features [-]
+  int min_matches = 200;             // and at least this many [-]
+  // Right loops measured 0.05-0.19 (industrial, harbor, the street of loop_closer_test);
+  // wrong ones that converged half a street off, 0.36-2 (more matches a few sigma away).
+  double max_mean_cost = 0.3;        // robust cost per match, in sigmas squared / 2 [-]
+  double max_correction_m = 4.0;     // registered minus guessed position at most [m]
   double max_correction_deg = 3.0;   // and rotation [deg]
   double translation_sigma_m = 0.05;  // the constraint's sigma per axis [m]
   double rotation_sigma_deg = 0.1;    // [deg]
-  ScanToMapConfig registration = DefaultRegistration();
-  VoxelMapConfig submap;
+  ScanToMapConfig coarse_registration = CoarseRegistration();
+  ScanToMapConfig registration = FineRegistration();
+  VoxelMapConfig submap = Submap();
 
-  static ScanToMapConfig DefaultRegistration() {
+  // Matches up to 3 m away, from neighbours within 2 m: converges from a guess metres off.
+  static ScanToMapConfig CoarseRegistration() {
     ScanToMapConfig c;
-    c.max_outer_iterations = 12;  // from a guess decimetres off, not the IMU's millimetres
+    c.max_outer_iterations = 12;
+    c.correspondence.max_point_distance_m = 3.0;
+    c.correspondence.neighbor_radius_m = 2.0;
+    return c;
+  }
+  static ScanToMapConfig FineRegistration() {
+    ScanToMapConfig c;
+    c.max_outer_iterations = 12;  // from the coarse pose, decimetres off at most
+    return c;
+  }
+  static VoxelMapConfig Submap() {
+    VoxelMapConfig c;
+    c.max_query_radius_m = 2.0;  // the coarse registration's neighbour radius
     return c;
   }
 
@@ -91,6 +112,8 @@ struct LoopClosureConfig {
              "accepted registrations fix every translation direction this well");
     v.Double("min_match_fraction", &min_match_fraction, "", 0, 1,
              "accepted registrations match at least this fraction of the features");
+    v.Int("min_matches", &min_matches, "", 6, 1000000,
+          "accepted registrations match at least this many features");
     v.Double("max_mean_cost", &max_mean_cost, "", 0.01, 1000,
              "accepted registrations have at most this robust cost per match");
     v.Double("max_correction_m", &max_correction_m, "m", 0.01, 1000,
@@ -101,6 +124,7 @@ struct LoopClosureConfig {
              "sigma of a loop constraint's translation per axis");
     v.Double("rotation_sigma_deg", &rotation_sigma_deg, "deg", 1e-4, 180,
              "sigma of a loop constraint's rotation per axis");
+    v.Group("coarse_registration", &coarse_registration);
     v.Group("registration", &registration);
     v.Group("submap", &submap);
   }
@@ -169,6 +193,7 @@ class LoopCloser {
   FeatureCloud Thinned(const FeatureCloud& features) const;
 
   LoopClosureConfig config_;
+  ScanToMap coarse_registration_;
   ScanToMap registration_;
   std::vector<Keyframe> keyframes_;
   std::optional<double> last_t_;
