@@ -69,13 +69,15 @@ struct GpsFusionConfig {
   // SetStartHeight().
   // Then each pose also keeps the odometry's height and tilt (gravity is known to the
   // LiDAR-inertial odometry, not to horizontal fixes), within these sigmas.
-  // The height's is loose: thousands of such priors together would hold the odometry's
-  // height profile, its drift included, stiffer than any loop closure could bend it
-  // (industrial seed 1: 0.1 m left the passes of a street 0.3 m apart in height, SE(3) mean
-  // 0.10 m; 1 m lets the loops level them, 0.03 m). The odometry's steps carry the shape.
+  // Both are loose: thousands of such priors together would hold the odometry's drift stiffer
+  // than any loop closure could bend it, and the odometry's steps carry the shape anyway.
+  // Industrial seed 1: a 0.1 m height sigma left the passes of a street 0.3 m apart in height
+  // (SE(3) mean 0.10 m; 1 m lets the loops level them, 0.03 m); a 0.05 deg tilt sigma then
+  // kept the pitch that had made the odometry climb, so the levelled poses pointed off their
+  // own path (RPE 0.064 % against 0.042 % with 1 deg; harbor seed 3 SE(3) mean 0.49 -> 0.32 m).
   bool use_height = false;
   double height_sigma_m = 1.0;     // [m]
-  double tilt_sigma_deg = 0.05;    // [deg]
+  double tilt_sigma_deg = 1.0;     // [deg]
   double gate_chi2 = 13.82;  // 2 dof (3 with use_height: 16.27) at 99.9 %: reject above [-]
   double prediction_sigma_m = 0.3;       // floor of the predicted antenna's sigma [m]
   double prediction_sigma_per_m = 0.01;  // its growth with travel since the last fix [m/m]
