@@ -41,7 +41,10 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
       run_(run),
       estimator_(config, T_imu_lidar),
       graph_(config.gps, gnss_lever_arm_m) {
-  if (options.write_map) map_.emplace(config.map_output, T_imu_lidar);
+  if (options.write_map) {
+    map_.emplace(config.map_output, T_imu_lidar);
+    map_keyframes_.emplace(config.map_output.keyframes);
+  }
   if (options.use_gps && config.loop.enabled) loops_.emplace(config.loop);
   if (options.origin) {
     origin_ = options.origin;
@@ -101,6 +104,7 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
   if (e->frame_change) {  // re-levelled: the earlier poses move with the map
     for (StampedPose& p : odometry_) p.T_world_body = *e->frame_change * p.T_world_body;
     if (loops_) loops_->TransformOdometry(*e->frame_change);
+    if (map_keyframes_) map_keyframes_->TransformOdometry(*e->frame_change);
     if (options_.use_gps) {
       graph_.TransformOdometry(*e->frame_change);
     } else {
@@ -145,7 +149,7 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
     }
   }
   const auto t_map = Clock::now();
-  if (options_.write_map) AddToMap(scan, e->t);
+  if (options_.write_map) AddToMap(scan, e->t, e->state.T_world_imu);
   const auto t_done = Clock::now();
   odometry_.push_back({e->t, e->state.T_world_imu});
   online_.push_back({e->t, T_out});
@@ -155,8 +159,10 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
   return e;
 }
 
-void RunPipeline::AddToMap(const LidarScan& scan, double t) {
-  if (estimator_.last_motion()) map_->Add(t, scan, *estimator_.last_motion());
+void RunPipeline::AddToMap(const LidarScan& scan, double t, const Eigen::Isometry3d& T_world_imu) {
+  if (estimator_.last_motion() && map_keyframes_->Take(t, T_world_imu)) {
+    map_->Add(t, scan, *estimator_.last_motion());
+  }
 }
 
 void RunPipeline::WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms,

@@ -90,7 +90,7 @@ class RunPipeline {
   // What both AddScan forms do once the estimator has run.
   std::optional<ScanEstimate> AfterEstimate(const LidarScan& scan, std::optional<ScanEstimate> e);
   void SetStartHeight(const LidarScan& scan);
-  void AddToMap(const LidarScan& scan, double t);
+  void AddToMap(const LidarScan& scan, double t, const Eigen::Isometry3d& T_world_imu);
   void WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms, double map_ms);
   void CloseTables();
   void WriteGpsOutputs(const Trajectory& final_poses) const;
@@ -104,6 +104,7 @@ class RunPipeline {
   GpsPoseGraph graph_;
   std::optional<LoopCloser> loops_;  // GPS runs with loop closure enabled
   std::optional<MapIngest> map_;  // when writing the map
+  std::optional<MapKeyframes> map_keyframes_;  // which revolutions it gets
   std::optional<LocalEnu> enu_;
   std::optional<DatasetOrigin> origin_;
   std::deque<GpsMeasurement> pending_fixes_;  // not yet at or before a revolution's time

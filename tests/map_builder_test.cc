@@ -324,6 +324,59 @@ TEST(MapBuilder, CarvingRemovesAMovingCarAndKeepsTheStreet) {
   EXPECT_GE(static_on, 0.98 * static_off);
 }
 
+// The map from the default keyframes (every other revolution of this drive) is the street the
+// map from every revolution is, and the car is carved from it as well.
+TEST(MapBuilder, KeyframesKeepTheStreetAndStillCarveTheCar) {
+  const Drive drive = DriveWithCar();
+  const MapCloud smeared = BuildDrive(drive, false, nullptr);
+  const MapCloud all = BuildDrive(drive, true, nullptr);
+  MapBuilder builder{MapBuilderConfig()};
+  MapKeyframes keyframes(builder.config().keyframes);
+  size_t kept = 0;
+  for (const Scan& s : drive.scans) {
+    if (!keyframes.Take(s.t, s.T_world_imu)) continue;
+    builder.AddScan(s.t, s.points_body, kSensorBody, s.intensities);
+    ++kept;
+  }
+  EXPECT_EQ(kept, drive.scans.size() / 2);  // 0.5 m a revolution, 0.8 m apart
+  MapBuildStats stats;
+  const MapCloud keyed = builder.Build(PosesOf(drive.scans), &stats);
+  EXPECT_EQ(stats.scans_used, kept);
+
+  const Box swept{{drive.car_x.back() - 2.1, 2.5, 0.35}, {drive.car_x.front() + 2.1, 4.5, 1.85}};
+  const size_t car_off = CountIn(smeared, swept), car_keyed = CountIn(keyed, swept);
+  std::printf("car points: %zu without carving, %zu from the keyframes\n", car_off, car_keyed);
+  EXPECT_LT(car_keyed, 0.03 * car_off);
+  // The surfaces: every part of them the full map holds, within a voxel and a half. Half the
+  // revolutions leave the road at the rings' spacing a little sparser (a ring's footprint on
+  // the road moves 1 m instead of 0.5 m between them), so not every 0.2 m voxel is filled.
+  const Box regions[] = {
+      {{0, 8.0, 0.1}, {40, 8.1, 4.1}},    // left face
+      {{0, -8.0, 0.1}, {40, -7.9, 6.1}},  // right face
+      {{0, -1.5, 0.0}, {40, 1.5, 0.1}},   // road under the vehicle's path
+      {{0, 2.5, 0.0}, {40, 4.5, 0.1}},    // road under the car's lane
+  };
+  for (int r = 0; r < 4; ++r) {
+    std::vector<Eigen::Vector3d> full, part;
+    for (const MapPoint& p : all.points) {
+      if (Inside(p, regions[r])) full.emplace_back(p.x, p.y, p.z);
+    }
+    for (const MapPoint& p : keyed.points) {
+      if (Inside(p, regions[r])) part.emplace_back(p.x, p.y, p.z);
+    }
+    size_t covered = 0;
+    for (const Eigen::Vector3d& p : full) {
+      covered += std::any_of(part.begin(), part.end(),
+                             [&](const Eigen::Vector3d& q) { return (p - q).norm() < 0.3; });
+    }
+    std::printf("region %d: %zu points from every revolution, %zu from the keyframes, %zu of "
+                "the first within 0.3 m of one of the second\n",
+                r, full.size(), part.size(), covered);
+    ASSERT_GT(full.size(), 300u);
+    EXPECT_GE(covered, 0.99 * full.size()) << "region " << r;
+  }
+}
+
 // The threads split the work, not the result: the same points (in another order) and counts.
 TEST(MapBuilder, ThreadsDoNotChangeTheMap) {
   const Drive drive = DriveWithCar();

@@ -23,6 +23,7 @@
 #include "estimator/common/sensor_data.h"
 #include "estimator/mapping/free_space_carver.h"
 #include "estimator/mapping/map_cloud.h"
+#include "estimator/mapping/map_keyframes.h"
 #include "estimator/mapping/voxel_hash_map.h"
 
 namespace galio {
@@ -34,6 +35,7 @@ struct MapBuilderConfig {
   double max_range_m = 80.0;        // points farther are dropped (sparse, least accurate) [m]
   int threads = 2;                  // threads Build uses (at most kCarvingMaxThreads) [-]
   CarvingConfig carving;
+  MapKeyframeConfig keyframes;  // which revolutions the caller stores (map_keyframes.h)
 
   template <class V>
   void VisitParams(V& v) {
@@ -44,6 +46,7 @@ struct MapBuilderConfig {
     v.Double("max_range_m", &max_range_m, "m", 0.5, 120, "drop points farther from the sensor");
     v.Int("threads", &threads, "", 1, kCarvingMaxThreads, "threads building the map");
     v.Group("carving", &carving);
+    v.Group("keyframes", &keyframes);
   }
 };
 
