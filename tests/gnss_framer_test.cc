@@ -123,6 +123,7 @@ TEST(GnssFramer, EveryChunkSizeGivesTheSameMessages) {
   std::string stream;
   std::vector<std::string> expected;
   const auto messages = Messages(&rng);
+  ASSERT_GE(messages.size(), 31u) << "too few sentences in " << kLog;
   for (size_t i = 0; i < 30; ++i) {
     stream += messages[i].first;
     expected.push_back(messages[i].second);
