@@ -278,6 +278,19 @@ Drive DriveWithCar() {
   return drive;
 }
 
+// The car's swept volume, above the road's voxels.
+Box SweptByCar(const Drive& drive) {
+  return {{drive.car_x.back() - 2.1, 2.5, 0.35}, {drive.car_x.front() + 2.1, 4.5, 1.85}};
+}
+
+// What must stay: the building faces, the road under the vehicle and under the car's lane.
+const Box kDriveRegions[] = {
+    {{0, 8.0, 0.1}, {40, 8.1, 4.1}},    // left face
+    {{0, -8.0, 0.1}, {40, -7.9, 6.1}},  // right face
+    {{0, -1.5, 0.0}, {40, 1.5, 0.1}},   // road under the vehicle's path
+    {{0, 2.5, 0.0}, {40, 4.5, 0.1}},    // road under the car's lane
+};
+
 MapCloud BuildDrive(const Drive& drive, bool carving, MapBuildStats* stats, int threads = 2) {
   MapBuilderConfig config;  // the defaults
   config.carving.enabled = carving;
@@ -295,8 +308,7 @@ TEST(MapBuilder, CarvingRemovesAMovingCarAndKeepsTheStreet) {
   EXPECT_EQ(stats_off.points_carved, 0u);
   EXPECT_GT(stats_on.points_carved, 0u);
 
-  // The car's swept volume, above the road's voxels.
-  const Box swept{{drive.car_x.back() - 2.1, 2.5, 0.35}, {drive.car_x.front() + 2.1, 4.5, 1.85}};
+  const Box swept = SweptByCar(drive);
   const size_t car_off = CountIn(smeared, swept);
   const size_t car_on = CountIn(carved, swept);
   std::printf("car points: %zu without carving, %zu with\n", car_off, car_on);
@@ -304,13 +316,7 @@ TEST(MapBuilder, CarvingRemovesAMovingCarAndKeepsTheStreet) {
   // What is left are the car's last positions, which few scans came after to see through.
   EXPECT_LT(car_on, 0.03 * car_off);
 
-  // What stays: the building faces, the road under the vehicle and under the car's lane.
-  const Box regions[] = {
-      {{0, 8.0, 0.1}, {40, 8.1, 4.1}},    // left face
-      {{0, -8.0, 0.1}, {40, -7.9, 6.1}},  // right face
-      {{0, -1.5, 0.0}, {40, 1.5, 0.1}},   // road under the vehicle's path
-      {{0, 2.5, 0.0}, {40, 4.5, 0.1}},    // road under the car's lane
-  };
+  const auto& regions = kDriveRegions;
   for (int r = 0; r < 4; ++r) {
     const size_t off = CountIn(smeared, regions[r]), on = CountIn(carved, regions[r]);
     std::printf("region %d: %zu without carving, %zu with\n", r, off, on);
@@ -343,19 +349,14 @@ TEST(MapBuilder, KeyframesKeepTheStreetAndStillCarveTheCar) {
   const MapCloud keyed = builder.Build(PosesOf(drive.scans), &stats);
   EXPECT_EQ(stats.scans_used, kept);
 
-  const Box swept{{drive.car_x.back() - 2.1, 2.5, 0.35}, {drive.car_x.front() + 2.1, 4.5, 1.85}};
+  const Box swept = SweptByCar(drive);
   const size_t car_off = CountIn(smeared, swept), car_keyed = CountIn(keyed, swept);
   std::printf("car points: %zu without carving, %zu from the keyframes\n", car_off, car_keyed);
   EXPECT_LT(car_keyed, 0.03 * car_off);
   // The surfaces: every part of them the full map holds, within a voxel and a half. Half the
   // revolutions leave the road at the rings' spacing a little sparser (a ring's footprint on
   // the road moves 1 m instead of 0.5 m between them), so not every 0.2 m voxel is filled.
-  const Box regions[] = {
-      {{0, 8.0, 0.1}, {40, 8.1, 4.1}},    // left face
-      {{0, -8.0, 0.1}, {40, -7.9, 6.1}},  // right face
-      {{0, -1.5, 0.0}, {40, 1.5, 0.1}},   // road under the vehicle's path
-      {{0, 2.5, 0.0}, {40, 4.5, 0.1}},    // road under the car's lane
-  };
+  const auto& regions = kDriveRegions;
   for (int r = 0; r < 4; ++r) {
     std::vector<Eigen::Vector3d> full, part;
     for (const MapPoint& p : all.points) {

@@ -16,12 +16,16 @@ Eigen::Isometry3d Pose(double x, double yaw_deg) {
   return T;
 }
 
+MapKeyframeConfig Config(double travel_m, double turn_deg, double interval_s) {
+  MapKeyframeConfig c;
+  c.min_travel_m = travel_m;
+  c.min_turn_deg = turn_deg;
+  c.max_interval_s = interval_s;
+  return c;
+}
+
 TEST(MapKeyframes, KeepsARevolutionPerStretchOfTravel) {
-  MapKeyframeConfig config;
-  config.min_travel_m = 1.0;
-  config.min_turn_deg = 10;
-  config.max_interval_s = 100;
-  MapKeyframes keyframes(config);
+  MapKeyframes keyframes(Config(1.0, 10, 100));
   // 0.4 m per revolution: kept at 0, 1.2, 2.4, ... m (every third).
   int kept = 0;
   for (int k = 0; k < 30; ++k) {
@@ -33,11 +37,7 @@ TEST(MapKeyframes, KeepsARevolutionPerStretchOfTravel) {
 }
 
 TEST(MapKeyframes, KeepsTurnsOnTheSpotAndAStandingVehicleAtTheInterval) {
-  MapKeyframeConfig config;
-  config.min_travel_m = 1.0;
-  config.min_turn_deg = 10;
-  config.max_interval_s = 0.5;
-  MapKeyframes keyframes(config);
+  MapKeyframes keyframes(Config(1.0, 10, 0.5));
   EXPECT_TRUE(keyframes.Take(0.0, Pose(0, 0)));  // the first, always
   EXPECT_FALSE(keyframes.Take(0.1, Pose(0, 6)));
   EXPECT_TRUE(keyframes.Take(0.2, Pose(0, 12)));  // 12 deg since the last kept
@@ -47,18 +47,12 @@ TEST(MapKeyframes, KeepsTurnsOnTheSpotAndAStandingVehicleAtTheInterval) {
 }
 
 TEST(MapKeyframes, ZeroTravelKeepsEveryRevolution) {
-  MapKeyframeConfig config;
-  config.min_travel_m = 0;
-  MapKeyframes keyframes(config);
+  MapKeyframes keyframes(Config(0, 10, 0.5));
   for (int k = 0; k < 5; ++k) EXPECT_TRUE(keyframes.Take(0.1 * k, Pose(0, 0)));
 }
 
 TEST(MapKeyframes, TravelIsMeasuredInTheChangedFrame) {
-  MapKeyframeConfig config;
-  config.min_travel_m = 1.0;
-  config.min_turn_deg = 10;
-  config.max_interval_s = 100;
-  MapKeyframes keyframes(config);
+  MapKeyframes keyframes(Config(1.0, 10, 100));
   EXPECT_TRUE(keyframes.Take(0.0, Pose(500, 0)));
   // The odometry frame is re-levelled by 1 deg about the origin: the vehicle has not moved,
   // but its pose 500 m out moves by 8.7 m in the old frame's numbers.
