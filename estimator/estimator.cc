@@ -130,6 +130,15 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
                Eigen::AngleAxisd(d.rotation()).angle() <
                    (config_.gate_rotation_deg + config_.gate_growth_deg_per_s * since) * M_PI / 180.0;
   }
+  if (fuse && reg.success) {
+    out.registration_offset_body =
+        predicted.T_world_imu.rotation().transpose() *
+        (reg.T_world_imu.translation() - predicted.T_world_imu.translation());
+  }
+  if (reg.success) {
+    const double weakest = reg.degeneracy.translation_eigenvalues.minCoeff();
+    if (weakest > 0) out.weakest_sigma_m = 1.0 / std::sqrt(weakest);
+  }
   // Zhang et al.'s remedy for degeneracy: the registration says nothing along the directions
   // it cannot observe, so the IMU alone decides them.
   Eigen::Matrix<double, 6, 6> information = reg.information;

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <deque>
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -41,6 +42,13 @@ struct ScanEstimate {
   // For a degenerate registration: the directions it could not fix the position along, unit
   // vectors in the IMU/body frame at t (a featureless road: along the road).
   std::vector<Eigen::Vector3d> degenerate_translation_body;
+  // What the failure gate judged: the registration minus the IMU prediction, in the predicted
+  // IMU frame [m] (x forward: a featureless road lets it slide along x); zero without a
+  // registration or before the IMU is fused.
+  Eigen::Vector3d registration_offset_body = Eigen::Vector3d::Zero();
+  // The registration's weakest position sigma [m]: 1/sqrt of the smallest eigenvalue of its
+  // position information with rotation free; infinite when some direction is not fixed at all.
+  double weakest_sigma_m = std::numeric_limits<double>::infinity();
   double frontend_ms = 0, registration_ms = 0, window_ms = 0, total_ms = 0;
   double relevelled_deg = 0;  // the frame was turned this much to re-level it with gravity
   // Set when it was: x_new = frame_change * x_old. Earlier outputs move by it too, so the whole

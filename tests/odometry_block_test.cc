@@ -4,8 +4,10 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <vector>
 
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/tum_io.h"
@@ -50,7 +52,8 @@ class OdometryBlockTest : public ::testing::Test {
   // (as `galio estimate` does on its loader thread) and handed in.
   static Trajectory Run(const EstimatorConfig& config, const std::string& name = "data",
                         const ImuFault& fault = {}, int* recoveries = nullptr,
-                        bool external_frontend = false) {
+                        bool external_frontend = false,
+                        std::vector<ScanEstimate>* estimates = nullptr) {
     const DatasetReader data((*dir_ / name).string());
     Estimator estimator(config, data.info().T_imu_lidar);
     FeatureExtractor extractor(config.features);
@@ -73,6 +76,7 @@ class OdometryBlockTest : public ::testing::Test {
       }
       if (e) {
         out.push_back({e->t, e->state.T_world_imu});
+        if (estimates) estimates->push_back(*e);
         if (recoveries && e->status == EstimatorStatus::kRecovered) ++*recoveries;
       }
     }
@@ -147,6 +151,47 @@ TEST_F(OdometryBlockTest, RecoversFromAnImuFault) {
     }
   }
   EXPECT_GT(mean_error_m[0], 20.0 * mean_error_m[1]);  // what the recovery is for
+}
+
+// The median of v (copied: nth_element reorders).
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return v[v.size() / 2];
+}
+
+TEST_F(OdometryBlockTest, ReportsTheRegistrationAgainstThePrediction) {
+  // Healthy: between buildings the registration fixes every direction to millimetres and agrees
+  // with the IMU's 0.1 s prediction to about as much.
+  std::vector<ScanEstimate> healthy;
+  Run(EstimatorConfig(), "data", {}, nullptr, false, &healthy);
+  std::vector<double> offset, sigma;
+  for (const ScanEstimate& e : healthy) {
+    if (e.status != EstimatorStatus::kTracking) continue;
+    offset.push_back(e.registration_offset_body.norm());
+    sigma.push_back(e.weakest_sigma_m);
+  }
+  ASSERT_GT(offset.size(), 200u);
+  std::printf("tracking: median offset %.4f m, median weakest sigma %.4f m\n", Median(offset),
+              Median(sigma));
+  EXPECT_LT(Median(offset), 0.01);
+  EXPECT_LT(Median(sigma), 0.01);
+  // A 6 m/s^2 sideways fault for 0.5 s: by its end the prediction runs off sideways by 0.3 m
+  // per revolution, and further while the gate keeps the LiDAR out; the offset says so, and
+  // says sideways.
+  std::vector<ScanEstimate> faulty;
+  Run(EstimatorConfig(), "data", ImuFault{12.0, 12.5, Eigen::Vector3d(0.0, 6.0, 0.0)}, nullptr,
+      false, &faulty);
+  Eigen::Vector3d largest = Eigen::Vector3d::Zero();
+  for (const ScanEstimate& e : faulty) {
+    if (e.t > 12.0 && e.t < 13.0 && e.registration_offset_body.norm() > largest.norm()) {
+      largest = e.registration_offset_body;
+    }
+  }
+  std::printf("fault: largest offset (%.3f, %.3f, %.3f) m\n", largest.x(), largest.y(),
+              largest.z());
+  EXPECT_GT(largest.norm(), 0.2);
+  EXPECT_GT(std::abs(largest.y()), 2.0 * std::abs(largest.x()));
 }
 
 TEST_F(OdometryBlockTest, LidarOnlyAlsoTracks) {
