@@ -125,15 +125,11 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
   bool accepted = reg.success;
   if (fuse && reg.success) {
     const Eigen::Isometry3d d = predicted.T_world_imu.inverse() * reg.T_world_imu;
+    out.registration_offset_body = d.translation();
     const double since = std::max(0.0, scan.t_end - last_accepted_t_ - (scan.t_end - state_.t));
     accepted = d.translation().norm() < config_.gate_translation_m + config_.gate_growth_mps * since &&
                Eigen::AngleAxisd(d.rotation()).angle() <
                    (config_.gate_rotation_deg + config_.gate_growth_deg_per_s * since) * M_PI / 180.0;
-  }
-  if (fuse && reg.success) {
-    out.registration_offset_body =
-        predicted.T_world_imu.rotation().transpose() *
-        (reg.T_world_imu.translation() - predicted.T_world_imu.translation());
   }
   if (reg.success) {
     const double weakest = reg.degeneracy.translation_eigenvalues.minCoeff();
