@@ -61,6 +61,14 @@ void Run(const SimulateOptions& o) {
               "%d GNSS epochs (%d without fix)\n",
               s.simulated_s, s.route_length_m, s.revolutions, static_cast<long long>(s.points),
               s.imu_samples, s.gnss_epochs, s.gnss_invalid);
+  if (s.gnss_error.fixes > 0) {
+    const FixErrorSummary& e = s.gnss_error;
+    std::printf("GNSS fixes against the true antenna, horizontally: CEP %.2f m, 95%% %.2f m, max "
+                "%.2f m; common offset %.2f m east, %.2f m north (%.2f m), which an estimator "
+                "taking its absolute position from these fixes carries\n",
+                e.cep_m, e.p95_m, e.max_m, e.offset_en_m.x(), e.offset_en_m.y(),
+                e.offset_en_m.norm());
+  }
   std::printf("wall time %.2f s (drive %.2f, imu+gnss %.2f, lidar %.2f, pictures %.2f) with %d "
               "thread(s): %.1fx real time\n",
               s.wall_total_s, s.wall_drive_s, s.wall_sensors_s, s.wall_lidar_s, s.wall_render_s,

@@ -14,6 +14,7 @@
 #include "estimator/common/params_yaml.h"
 #include "estimator/geodesy/local_enu.h"
 #include "estimator/spline/se3_spline.h"
+#include "sensor_models/gnss/fix_error_stats.h"
 #include "sensor_models/gnss/nmea_encoder.h"
 #include "sensor_models/gnss/utc_time.h"
 #include "sensor_models/random.h"
@@ -90,6 +91,7 @@ struct ImuGnssRecord {
   std::vector<ImuSample> imu;
   std::vector<std::string> nmea;
   int gnss_invalid = 0;
+  FixErrorSummary gnss_error;  // the valid fixes against the true antenna
   double wall_s = 0;
 };
 
@@ -113,6 +115,7 @@ ImuGnssRecord SynthesizeImuGnss(const Se3Spline& truth, const SimConfig& config,
   GpsReceiverModel gps(config.gps, origin, start_unix, seed);
   const double gps_period = 1.0 / config.gps.rate_hz;
   const Eigen::Vector3d& lever_arm = config.extrinsics.gnss_lever_arm_m;
+  FixErrorStats fix_errors;
   for (double t = gps.NextEpochTime(truth.min_time()); t <= truth.max_time();
        t = gps.NextEpochTime(t + 0.5 * gps_period)) {
     const Se3Spline::Kinematics k = truth.Evaluate(t);
@@ -122,7 +125,9 @@ ImuGnssRecord SynthesizeImuGnss(const Se3Spline& truth, const SimConfig& config,
     const GpsEpoch epoch = gps.Measure(t, antenna, antenna_velocity, world);
     out.nmea.push_back(EncodeNmea(epoch, start_unix + t));
     if (!epoch.valid) ++out.gnss_invalid;
+    if (epoch.valid) fix_errors.Add(epoch.antenna_fix_enu, epoch.antenna_true_enu);
   }
+  out.gnss_error = fix_errors.Summarize();
   out.wall_s = Seconds(begin, Clock::now());
   return out;
 }
@@ -284,6 +289,7 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   summary.imu_samples = static_cast<int>(imu_gnss.imu.size());
   summary.gnss_epochs = static_cast<int>(imu_gnss.nmea.size());
   summary.gnss_invalid = imu_gnss.gnss_invalid;
+  summary.gnss_error = imu_gnss.gnss_error;
   const auto t_written = Clock::now();
   // Building the world, computing and writing (the computing overlapped the LiDAR when
   // threads > 1).
@@ -339,6 +345,16 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   meta["counts"]["imu_samples"] = summary.imu_samples;
   meta["counts"]["gnss_epochs"] = summary.gnss_epochs;
   meta["counts"]["gnss_invalid"] = summary.gnss_invalid;
+  if (summary.gnss_error.fixes > 0) {
+    // What the fixes' error was, horizontally against the true antenna (fix_error_stats.h).
+    YAML::Node e = meta["gnss_error_m"];
+    e["cep"] = summary.gnss_error.cep_m;
+    e["p95"] = summary.gnss_error.p95_m;
+    e["max"] = summary.gnss_error.max_m;
+    e["offset_east"] = summary.gnss_error.offset_en_m.x();
+    e["offset_north"] = summary.gnss_error.offset_en_m.y();
+    e["offset"] = summary.gnss_error.offset_en_m.norm();
+  }
   SimConfig copy = config;
   meta["config"] = ParamsToYaml(ParamSet::Of(&copy));
   writer.WriteMeta(meta);

@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "sensor_models/gnss/fix_error_stats.h"
 #include "sim/simulation_config.h"
 
 namespace galio {
@@ -35,6 +36,7 @@ struct SimulationSummary {
   int imu_samples = 0;
   int gnss_epochs = 0;
   int gnss_invalid = 0;  // epochs without a fix
+  FixErrorSummary gnss_error;  // the valid fixes' horizontal error against the true antenna
   // Wall-clock time by stage [s]. With threads > 1 the drive, the IMU and GNSS and the truth
   // samples run while the LiDAR does, so the stages add up to more than the total.
   double wall_drive_s = 0, wall_sensors_s = 0, wall_lidar_s = 0, wall_render_s = 0,

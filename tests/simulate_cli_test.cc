@@ -77,6 +77,13 @@ TEST_F(SimulateCli, WritesTheDatasetFormat) {
   EXPECT_DOUBLE_EQ(meta["rates_hz"]["imu"].as<double>(), 400.0);
   const int revolutions = meta["counts"]["revolutions"].as<int>();
   EXPECT_GE(revolutions, 40);
+  // The fixes' error against the true antenna: a few metres, offset within the spread.
+  const YAML::Node gnss_error = meta["gnss_error_m"];
+  ASSERT_TRUE(gnss_error.IsDefined());
+  EXPECT_GT(gnss_error["cep"].as<double>(), 0.0);
+  EXPECT_LT(gnss_error["cep"].as<double>(), 30.0);
+  EXPECT_LE(gnss_error["offset"].as<double>(), gnss_error["max"].as<double>());
+  EXPECT_NE(r.output.find("common offset"), std::string::npos) << r.output;
 
   std::ifstream imu(out / "imu.csv");
   std::string header;
