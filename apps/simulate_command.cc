@@ -64,8 +64,8 @@ void Run(const SimulateOptions& o) {
   if (s.gnss_error.fixes > 0) {
     const FixErrorSummary& e = s.gnss_error;
     std::printf("GNSS fixes against the true antenna, horizontally: CEP %.2f m, 95%% %.2f m, max "
-                "%.2f m; common offset %.2f m east, %.2f m north (%.2f m), which an estimator "
-                "taking its absolute position from these fixes carries\n",
+                "%.2f m; common offset %.2f m east, %.2f m north (%.2f m), which LiDAR and IMU "
+                "cannot tell from a true offset\n",
                 e.cep_m, e.p95_m, e.max_m, e.offset_en_m.x(), e.offset_en_m.y(),
                 e.offset_en_m.norm());
   }

@@ -1,9 +1,9 @@
 // How far a run's fixes are from the true antenna, horizontally. A user sweeping the
-// receiver's noise wants these figures; they also bound what any estimator can do with the
-// fixes. A low-cost receiver's error wanders over minutes (gps_receiver_model.h), so over a
-// drive of a few minutes most of it is one common offset that neither the LiDAR nor the IMU
-// can see: an estimator taking its absolute position from these fixes alone carries that
-// offset, however good its odometry is.
+// receiver's noise wants these figures; they also show about how close to the truth any
+// estimator fusing the fixes can get. A low-cost receiver's error wanders over minutes
+// (gps_receiver_model.h), so over a drive of a few minutes most of it is one common offset
+// that neither the LiDAR nor the IMU can see: an estimator taking its absolute position from
+// these fixes alone keeps about that offset, however good its odometry is.
 #pragma once
 
 #include <Eigen/Core>
