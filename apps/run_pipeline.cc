@@ -55,7 +55,7 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
   status_ = OpenOrThrow(run.Path("status.csv"));
   std::fprintf(status_, "t,status,edges,surfaces,ground,correspondences,frontend_ms,"
                         "registration_ms,window_ms,gps_ms,map_ms,gps_aligned,bgx,bgy,bgz,bax,bay,"
-                        "baz,relevel_deg,loop_ms,loop,offset_x,offset_y,offset_z,weakest_sigma_m\n");
+                        "baz,relevel_deg,loop_ms,loop,offset_x,offset_y,offset_z,weakest_sigma_m,moving\n");
 }
 
 RunPipeline::~RunPipeline() {
@@ -174,13 +174,13 @@ void RunPipeline::WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms
   const Eigen::Vector3d& ba = e.state.accel_bias;
   std::fprintf(status_,
                "%.6f,%s,%d,%d,%d,%d,%.3f,%.3f,%.3f,%.3f,%.3f,%d,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%.3f,"
-               "%.3f,%s,%.4f,%.4f,%.4f,%.4g\n",
+               "%.3f,%s,%.4f,%.4f,%.4f,%.4g,%d\n",
                e.t, EstimatorStatusName(e.status), e.edges, e.surfaces, e.ground,
                e.correspondences, e.frontend_ms, e.registration_ms, e.window_ms, gps_ms, map_ms,
                graph_.aligned() ? 1 : 0, bg.x(), bg.y(), bg.z(), ba.x(), ba.y(), ba.z(), e.relevelled_deg,
                loop_ms, loops_ ? LoopOutcomeName(loops_->last_outcome()) : "off",
                e.registration_offset_body.x(), e.registration_offset_body.y(),
-               e.registration_offset_body.z(), e.weakest_sigma_m);
+               e.registration_offset_body.z(), e.weakest_sigma_m, e.moving);
 }
 
 void RunPipeline::CloseTables() {

@@ -69,7 +69,8 @@ Estimator::Estimator(const EstimatorConfig& config, const Eigen::Isometry3d& T_i
       propagator_(config.imu),
       map_(config.map),
       window_(config.window, config.imu),
-      lockout_(config.recovery) {}
+      lockout_(config.recovery),
+      moving_(config.moving, T_imu_lidar, config.features.image.num_rings) {}
 
 void Estimator::AddImu(const ImuSample& sample) {
   if (!imu_.empty() && sample.t <= imu_.back().t) return;  // duplicates or reordering
@@ -101,6 +102,8 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
   last_motion_ = motion;
   FeatureCloud registration_set, map_set;
   DeskewFeatures(features, motion, scan.t_end, &registration_set, &map_set);
+  out.moving = moving_.Filter(predicted.T_world_imu, &registration_set);
+  moving_.Filter(predicted.T_world_imu, &map_set);
 
   // 3. Register against the local map.
   // With the IMU, its prediction is a prior of the registration: what the features leave
@@ -176,6 +179,7 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
     sigmas.accel_bias = config_.recovery.accel_bias_sigma;
     sigmas.tilt_deg = config_.recovery.tilt_sigma_deg;
     window_.Restart(sigmas);
+    moving_.Clear();  // the old revolutions were placed with the drifted state
     window_.Add(anchor, std::nullopt, reg.T_world_imu, information, GyroAround(imu_, scan.t_end));
     window_.Optimize();
     next = window_.newest();
@@ -220,9 +224,14 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
   }
   const auto t_window = Clock::now();
 
-  // 5. Map.
+  // 5. Map, once later revolutions have looked through the features' place (moving objects).
   if (accepted) last_accepted_t_ = scan.t_end;
-  if (accepted && !map_rebuilt) UpdateMap(map_set, state_.T_world_imu);
+  if (map_rebuilt) moving_.Clear();  // the bootstrap's map and frame replace what was held
+  moving_.Remember(scan, deskewer_.Warp(motion, scan.t_end), state_.T_world_imu);
+  if (!map_rebuilt) moving_.Hold(map_set, state_.T_world_imu, accepted);
+  for (const MovingPointFilter::Held& h : moving_.Release()) {
+    if (h.insert) UpdateMap(h.features_body, h.T_world_imu);
+  }
   last_map_features_ = std::move(map_set);
   TrimImu();
 
@@ -411,6 +420,7 @@ Eigen::Isometry3d Estimator::ReLevel() {
   T.linear() = R_fix;
   T.translation() = pivot - R_fix * pivot;
   map_.Transform(T);
+  moving_.Transform(T);
   window_.Transform(T, -tilt);
   state_ = window_.newest();
   if (previous_state_) {

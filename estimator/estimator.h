@@ -20,6 +20,7 @@
 #include "estimator/frontend/scan_features.h"
 #include "estimator/imu/imu_propagator.h"
 #include "estimator/imu/nav_state.h"
+#include "estimator/mapping/moving_point_filter.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/recovery/lockout_detector.h"
 #include "estimator/registration/scan_to_map.h"
@@ -39,6 +40,7 @@ struct ScanEstimate {
   bool static_start = false;       // initialised from a static IMU window
   int edges = 0, surfaces = 0, ground = 0;  // features used
   int correspondences = 0;
+  int moving = 0;  // edges and surfaces dropped as on moving objects (free_space_image.h)
   // For a degenerate registration: the directions it could not fix the position along, unit
   // vectors in the IMU/body frame at t (a featureless road: along the road).
   std::vector<Eigen::Vector3d> degenerate_translation_body;
@@ -111,6 +113,7 @@ class Estimator {
   VoxelMap map_;
   SlidingWindow window_;
   LockoutDetector lockout_;
+  MovingPointFilter moving_;
   std::vector<ImuSample> imu_;  // recent samples, sorted by time
   bool initialized_ = false;
   NavState state_;

@@ -11,6 +11,7 @@
 #include "estimator/initialization/gravity_alignment.h"
 #include "estimator/initialization/relevel.h"
 #include "estimator/loop/loop_closer.h"
+#include "estimator/mapping/free_space_image.h"
 #include "estimator/mapping/map_builder.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/recovery/lockout_detector.h"
@@ -42,6 +43,7 @@ struct EstimatorConfig {
   RecoveryConfig recovery;
   FeatureExtractionConfig features;
   DeskewConfig deskew;
+  FreeSpaceConfig moving;  // returns on moving objects, dropped from registration and map
   ScanToMapConfig registration;
   VoxelMapConfig map;
   WindowConfig window;
@@ -78,6 +80,7 @@ struct EstimatorConfig {
     v.Group("recovery", &recovery);
     v.Group("features", &features);
     v.Group("deskew", &deskew);
+    v.Group("moving", &moving);
     v.Group("registration", &registration);
     v.Group("map", &map);
     v.Group("window", &window);
