@@ -124,8 +124,11 @@ ImuGnssRecord SynthesizeImuGnss(const Se3Spline& truth, const SimConfig& config,
         k.v_world + k.T_world_body.rotation() * k.omega_body.cross(lever_arm);
     const GpsEpoch epoch = gps.Measure(t, antenna, antenna_velocity, world);
     out.nmea.push_back(EncodeNmea(epoch, start_unix + t));
-    if (!epoch.valid) ++out.gnss_invalid;
-    if (epoch.valid) fix_errors.Add(epoch.antenna_fix_enu, epoch.antenna_true_enu);
+    if (epoch.valid) {
+      fix_errors.Add(epoch.antenna_fix_enu, epoch.antenna_true_enu);
+    } else {
+      ++out.gnss_invalid;
+    }
   }
   out.gnss_error = fix_errors.Summarize();
   out.wall_s = Seconds(begin, Clock::now());

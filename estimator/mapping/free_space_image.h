@@ -10,7 +10,8 @@
 // more than the margin. A bin without a return counts as free out to empty_free_range_m: the
 // VLP-16 returns even dark paint from farther than that, so a beam that came back empty passed
 // nothing solid that near (a truck's side against the sky is seen through once it has driven
-// on). A point between two rings' elevations is not judged.
+// on). A point is judged against the ring nearest its elevation, a beam at most half the ring
+// spacing above or below it; one beyond the outermost rings by more than that is not judged.
 //
 // Why it is enough: a surface that did not move returns the same range to both revolutions
 // (within noise and the margin); a face coming towards the sensor is nearer now than the old
@@ -68,7 +69,9 @@ class FreeSpaceImage {
   bool InFreeSpace(const Eigen::Vector3d& q_world) const;
 
   // The frame of Build and the queries changed: x_new = T_new_old * x_old.
-  void Transform(const Eigen::Isometry3d& T_new_old) { T_lidar_world_ = T_lidar_world_ * T_new_old.inverse(); }
+  void Transform(const Eigen::Isometry3d& T_new_old) {
+    T_lidar_world_ = T_lidar_world_ * T_new_old.inverse();
+  }
 
   bool empty() const { return num_rings_ == 0; }
 

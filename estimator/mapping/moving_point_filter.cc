@@ -70,8 +70,14 @@ void MovingPointFilter::Remember(const LidarScan& scan, const ScanWarp& warp,
     points_lidar_.push_back(T_lidar_imu * warp(xyz, scan.t_start + p.time).cast<float>());
     rings_.push_back(p.ring);
   }
-  if (static_cast<int>(history_.size()) == config_.reference_age) history_.pop_front();
-  history_.emplace_back(config_);
+  if (static_cast<int>(history_.size()) < config_.reference_age) {
+    history_.emplace_back(config_);
+  } else {
+    // The oldest image's buffers serve the newest revolution (Build replaces all of it):
+    // no allocation, and no config check, per revolution.
+    history_.push_back(std::move(history_.front()));
+    history_.pop_front();
+  }
   history_.back().Build(points_lidar_, rings_, num_rings_, T_world_imu * T_imu_lidar_);
 }
 
