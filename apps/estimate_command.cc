@@ -96,6 +96,10 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
       std::printf("odometry: re-anchored on the LiDAR %d times after drifting (status.csv: "
                   "recovered)\n", s.recoveries);
     }
+    if (s.outages_smoothed > 0) {
+      std::printf("smoother: %d LiDAR outages re-solved in %.0f ms (trajectory_online.tum: as "
+                  "estimated at each revolution)\n", s.outages_smoothed, s.smoother_ms);
+    }
     if (gps) {
       std::printf("gps: %d fixes, %d used, %d rejected%s\n", s.gps_fixes, s.gps_used,
                   s.gps_rejected, s.gps_aligned ? "" : " (never aligned)");

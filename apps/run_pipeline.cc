@@ -46,6 +46,10 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
     map_keyframes_.emplace(config.map_output.keyframes);
   }
   if (options.use_gps && config.loop.enabled) loops_.emplace(config.loop);
+  if (!options.use_gps && config.smoother.enabled) {
+    smoother_.emplace(config.smoother, config.window.lateral_velocity_sigma_mps,
+                      config.window.rear_axle_in_imu_m);
+  }
   if (options.origin) {
     origin_ = options.origin;
     enu_.emplace(origin_->latitude, origin_->longitude, origin_->altitude);
@@ -110,6 +114,7 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
     } else {
       for (StampedPose& p : online_) p.T_world_body = *e->frame_change * p.T_world_body;
     }
+    if (smoother_) smoother_->Transform(*e->frame_change);
   }
   // GPS: the odometry pose joins the graph, then every fix up to this revolution's time.
   const auto t_gps = Clock::now();
@@ -136,6 +141,16 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
                    al.yaw_sigma_rad * 180 / M_PI);
     }
     said_aligned_ = graph_.aligned();
+  } else if (smoother_) {
+    // Without GPS the outage smoother is the whole-drive stage; its time counts as the graph's.
+    FusedRevolution r;
+    if (e->fused) {
+      r = *e->fused;
+    } else {
+      r.state = e->state;  // not fused (LiDAR-only, bootstrap): kept as it is
+      r.state.t = e->t;
+    }
+    smoother_->Add(r);
   }
   // Loop closure: a revisit registered against the first visit ties the two in the graph.
   const auto t_loop = Clock::now();
@@ -198,6 +213,12 @@ PipelineSummary RunPipeline::Finish() {
   PipelineSummary summary;
   // The final poses: the whole drive re-optimised with every accepted fix.
   Trajectory final_poses = odometry_;
+  if (smoother_) {
+    smoother_->Finish();
+    final_poses = smoother_->poses();
+    summary.outages_smoothed = smoother_->outages_solved();
+    summary.smoother_ms = smoother_->solve_ms();
+  }
   if (options_.use_gps) {
     graph_.Finish();
     if (graph_.aligned()) {

@@ -52,6 +52,8 @@ struct PipelineSummary {
   size_t final_poses = 0;  // in trajectory.tum
   int recoveries = 0;      // the odometry was re-anchored on the LiDAR (status "recovered")
   LoopStats loops;         // loop closures searched, accepted (GPS runs)
+  int outages_smoothed = 0;  // LiDAR outages re-solved (runs without GPS)
+  double smoother_ms = 0;    // what that took in all [ms]
 };
 
 class RunPipeline {
@@ -103,6 +105,7 @@ class RunPipeline {
   Estimator estimator_;
   GpsPoseGraph graph_;
   std::optional<LoopCloser> loops_;  // GPS runs with loop closure enabled
+  std::optional<OutageSmoother> smoother_;  // runs without GPS, unless disabled
   std::optional<MapIngest> map_;  // when writing the map
   std::optional<MapKeyframes> map_keyframes_;  // which revolutions it gets
   std::optional<LocalEnu> enu_;

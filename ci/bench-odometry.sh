@@ -2,7 +2,9 @@
 # Benchmark (not a test): LiDAR-inertial odometry on whole simulated routes.
 # Prints, per scene: RPE over 100 m (translation %, rotation deg/100 m), SE(3)-aligned ATE mean
 # and max, per-revolution processing time (median, p99), whole-run real-time factor and peak
-# memory, for LiDAR-inertial and for LiDAR-only (the same code with the IMU off).
+# memory, for LiDAR-inertial and for LiDAR-only (the same code with the IMU off); for
+# LiDAR-inertial also the trajectory as estimated at each revolution, before the LiDAR outages
+# are re-solved (estimator/window/outage_smoother.h).
 # Usage: ci/bench-odometry.sh [SEED] [SCENES...]   (default: seed 21, industrial harbor)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -36,6 +38,11 @@ for scene in "${scenes[@]}"; do
     echo "== $scene (seed $seed, ${duration%.*} s), $mode"
     $galio evaluate --truth "$data/ground_truth.tum" --estimate "$run/trajectory.tum" \
       --align se3 --segment 100 | grep -E "position|rotation \[|L = " | sed 's/^/   /'
+    if [ "$mode" = lidar-inertial ]; then
+      echo "   as estimated at each revolution (trajectory_online.tum, no outage re-solved):"
+      $galio evaluate --truth "$data/ground_truth.tum" --estimate "$run/trajectory_online.tum" \
+        --align se3 --segment 100 | grep -E "position|L = 100" | sed 's/^/     /'
+    fi
     echo "   per revolution: $(stats "$run/timing.csv"); whole run ${wall} s wall," \
          "$(awk -v d="$duration" -v w="$wall" 'BEGIN {printf "%.1fx real time", d / w}'); peak memory ${rss} MiB"
   done

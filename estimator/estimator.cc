@@ -187,6 +187,8 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
   } else if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
+    out.fused.emplace();
+    out.fused->imu = imu;
     window_.Add(predicted, std::move(imu),
                 accepted ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
                 information, GyroAround(imu_, scan.t_end));
@@ -221,6 +223,21 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
         out.relevelled_deg = tilt_deg;
       }
     }
+  }
+  if (fuse) {
+    FusedRevolution& f = out.fused ? *out.fused : out.fused.emplace();
+    f.state = state_;
+    if (accepted) {
+      f.lidar_pose = out.frame_change ? *out.frame_change * reg.T_world_imu : reg.T_world_imu;
+      Eigen::Matrix<double, 6, 6> S = window_.LidarSqrtInformation(information);
+      if (out.frame_change) {  // the tangent's position part is in the world frame
+        S.leftCols<3>() = S.leftCols<3>() * out.frame_change->rotation().transpose();
+      }
+      f.lidar_sqrt_info = S;
+    }
+    if (config_.window.lateral_velocity_sigma_mps > 0) f.gyro = GyroAround(imu_, scan.t_end);
+    f.gravity_tilt = window_.tilt();
+    if (accepted) f.weakest_sigma_m = out.weakest_sigma_m;
   }
   const auto t_window = Clock::now();
 

@@ -24,6 +24,7 @@
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/recovery/lockout_detector.h"
 #include "estimator/registration/scan_to_map.h"
+#include "estimator/window/outage_smoother.h"
 #include "estimator/window/sliding_window.h"
 
 namespace galio {
@@ -56,6 +57,9 @@ struct ScanEstimate {
   // Set when it was: x_new = frame_change * x_old. Earlier outputs move by it too, so the whole
   // trajectory stays in one frame (the map moved the same way).
   std::optional<Eigen::Isometry3d> frame_change;
+  // What the window fused at this revolution (in the frame after any frame_change), for the
+  // outage smoother; nullopt while the IMU is not fused (LiDAR-only, bootstrap).
+  std::optional<FusedRevolution> fused;
 };
 
 class Estimator {

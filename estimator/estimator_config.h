@@ -16,6 +16,7 @@
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/recovery/lockout_detector.h"
 #include "estimator/registration/scan_to_map.h"
+#include "estimator/window/outage_smoother.h"
 #include "estimator/window/sliding_window.h"
 
 namespace galio {
@@ -47,6 +48,7 @@ struct EstimatorConfig {
   ScanToMapConfig registration;
   VoxelMapConfig map;
   WindowConfig window;
+  OutageSmootherConfig smoother;  // LiDAR outages re-solved for the final trajectory (no GPS)
   GpsFusionConfig gps;            // GPS pose graph (galio estimate without --no-gps)
   LoopClosureConfig loop;         // loop closures in the GPS pose graph
   MapBuilderConfig map_output;    // the saved map (map.pcd)
@@ -84,6 +86,7 @@ struct EstimatorConfig {
     v.Group("registration", &registration);
     v.Group("map", &map);
     v.Group("window", &window);
+    v.Group("smoother", &smoother);
     v.Group("gps", &gps);
     v.Group("loop", &loop);
     v.Group("map_output", &map_output);

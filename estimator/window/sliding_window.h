@@ -125,6 +125,9 @@ class SlidingWindow {
   Eigen::Vector2d tilt() const { return Eigen::Vector2d(tilt_[0], tilt_[1]); }
   Eigen::Vector3d gravity() const;
 
+  // The registration's weight as the window applies it (scaled, floored): S^T S = information.
+  Eigen::Matrix<double, 6, 6> LidarSqrtInformation(const Eigen::Matrix<double, 6, 6>& info) const;
+
   size_t size() const { return states_.size(); }
   bool empty() const { return states_.empty(); }
   NavState newest() const;
@@ -134,7 +137,6 @@ class SlidingWindow {
 
  private:
   struct State;
-  Eigen::Matrix<double, 6, 6> LidarSqrtInformation(const Eigen::Matrix<double, 6, 6>& info) const;
   // The config's prior on the first state, and its velocity-and-biases part (also the oldest
   // state's prior when not marginalising).
   LinearPrior FirstPrior(const State& s) const;

@@ -1,0 +1,146 @@
+// Re-solves the odometry through a LiDAR outage once the LiDAR sees again.
+//
+// Where the LiDAR sees only the road (the open harbor), nothing fixes the horizontal position,
+// the velocity or the heading: the window dead-reckons on the IMU, and an accelerometer bias
+// error of a few mm/s^2 or a tilt of a few hundredths of a degree grows into metres within a
+// minute. Online that cannot be helped. But once registrations fix every direction again, their
+// relative poses give the velocity at the outage's exit, and the velocity error there is what
+// the IMU's error summed to over the outage; a batch over the whole outage, with the IMU between
+// every revolution, moves the biases and the path to agree with both ends (the smoothing that
+// bridges GNSS outages in land-vehicle INS). The window cannot: the outage is hundreds of
+// revolutions long.
+//
+// An outage begins with a registration whose weakest position sigma is above outage_sigma_m (or
+// none) and ends once exit_revolutions registrations fixing every direction better than
+// exit_sigma_m have followed its last such revolution. Its batch:
+//  - entry: up to entry_revolutions fixed revolutions before it, each held by its registration
+//    as the window held it (the map they matched was laid before the drift); the first pose
+//    is fixed (the gauge), its velocity and biases are under a loose prior;
+//  - every revolution: IMU preintegration and bias random walk to the one before (gravity as
+//    the window last estimated it) and the rear axle's lateral speed (lateral_velocity_factor.h);
+//  - each later accepted registration: its tilt and height absolutely (the road's level is the
+//    map's level whatever drifted horizontally), and its pose relative to the previous one along
+//    what its features fixed better than relative_sigma_m. Only differences mean anything there:
+//    the map both matched was laid by the same drifting state.
+// Revolutions after the batch move with its last one, by a yaw and a translation (which keep
+// gravity down the frame's -z), so the trajectory stays continuous.
+//
+// Nothing here feeds back into the estimator: it is an output, the final trajectory of
+// `galio estimate --no-gps`.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <deque>
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include "estimator/common/stamped_pose.h"
+#include "estimator/imu/imu_preintegration.h"
+#include "estimator/imu/nav_state.h"
+
+namespace galio {
+
+struct OutageSmootherConfig {
+  bool enabled = true;
+  // Shorter outages are left as the window estimated them (centimetres of drift) [s].
+  double min_outage_s = 2.0;
+  double outage_sigma_m = 0.3;  // a registration this uncertain somewhere begins one [m]
+  double exit_sigma_m = 0.05;   // ones this certain everywhere end it [m]
+  // After an outage's entry, registrations tie each revolution to the previous one only along
+  // the directions they fix this well: along a weak direction the registered pose is mostly
+  // the IMU prediction it was regularised toward, the drifting state's own velocity.
+  double relative_sigma_m = 0.1;          // [m]
+  double relative_rotation_sigma_deg = 0.1;  // [deg]
+  // Fixed revolutions before an outage in its batch: the longer, the better its entry velocity
+  // and biases (harbor, 7 seeds: 0.98 / 0.91 % drift with 2 / 8-30 s).
+  int entry_revolutions = 100;
+  // Fixed revolutions after it that end it: 20 merged outages across short fixes and left some
+  // open when the run ended (harbor, 7 seeds: 1.21 % against 0.92 % with 10).
+  int exit_revolutions = 10;
+  // The entry state's velocity and biases: loose, the fixed poses around it decide them.
+  double entry_velocity_sigma_mps = 0.5;
+  double entry_gyro_bias_sigma = 1e-3;   // [rad/s]
+  double entry_accel_bias_sigma = 0.05;  // [m/s^2]
+  int max_iterations = 30;
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.Bool("enabled", &enabled, "re-solve LiDAR outages once the LiDAR sees again (no GPS)");
+    v.Double("min_outage_s", &min_outage_s, "s", 0.1, 1e5,
+             "shortest run of not fully fixed registrations that is re-solved");
+    v.Double("outage_sigma_m", &outage_sigma_m, "m", 1e-4, 1e3,
+             "a registration whose weakest position sigma is above this is part of an outage");
+    v.Double("exit_sigma_m", &exit_sigma_m, "m", 1e-4, 1e3,
+             "registrations whose weakest position sigma is below this end an outage");
+    v.Double("relative_sigma_m", &relative_sigma_m, "m", 1e-4, 1e3,
+             "relative poses between registrations count only along directions fixed this well");
+    v.Double("relative_rotation_sigma_deg", &relative_rotation_sigma_deg, "deg", 1e-4, 180,
+             "relative attitudes count only along directions fixed this well");
+    v.Int("entry_revolutions", &entry_revolutions, "", 1, 1000,
+          "fixed revolutions before an outage in its batch");
+    v.Int("exit_revolutions", &exit_revolutions, "", 2, 1000,
+          "fixed revolutions after an outage that end it, in its batch");
+    v.Double("entry_velocity_sigma_mps", &entry_velocity_sigma_mps, "m/s", 1e-6, 100,
+             "prior sigma of the batch's first velocity");
+    v.Double("entry_gyro_bias_sigma", &entry_gyro_bias_sigma, "rad/s", 1e-9, 1,
+             "prior sigma of the batch's first gyro bias");
+    v.Double("entry_accel_bias_sigma", &entry_accel_bias_sigma, "m/s^2", 1e-9, 10,
+             "prior sigma of the batch's first accelerometer bias");
+    v.Int("max_iterations", &max_iterations, "", 1, 1000, "solver iterations per outage");
+  }
+};
+
+// One revolution as the estimator fused it (ScanEstimate carries these).
+struct FusedRevolution {
+  NavState state;                       // the window's estimate at the revolution (t inside)
+  std::optional<PreintegratedImu> imu;  // from the previous revolution's state; absent at a
+                                        // (re)start, which ends any outage unsolved
+  std::optional<Eigen::Isometry3d> lidar_pose;  // the accepted registration, if any
+  Eigen::Matrix<double, 6, 6> lidar_sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();  // window's
+  std::optional<Eigen::Vector3d> gyro;  // [rad/s] reading at t, for the lateral-speed factor
+  Eigen::Vector2d gravity_tilt = Eigen::Vector2d::Zero();  // the window's, ImuGravityFactor's
+  // The accepted registration's weakest position sigma [m] (ScanEstimate's); infinite without.
+  double weakest_sigma_m = std::numeric_limits<double>::infinity();
+};
+
+class OutageSmoother {
+ public:
+  // Lateral speed of the rear axle: sigma and where the axle is (WindowConfig's); sigma 0: none.
+  OutageSmoother(const OutageSmootherConfig& config, double lateral_velocity_sigma_mps,
+                 const Eigen::Vector3d& rear_axle_in_imu_m);
+
+  // In order of time. May solve an outage (the one whose exit this revolution completes).
+  void Add(const FusedRevolution& revolution);
+  // The estimator's frame changed (re-levelling): x_new = T x_old for what it gives from now on.
+  void Transform(const Eigen::Isometry3d& T);
+  // Solves an outage still open if a few fixed revolutions followed it.
+  void Finish();
+
+  // One pose per revolution added: smoothed where an outage was solved.
+  const Trajectory& poses() const { return poses_; }
+  int outages_solved() const { return solved_; }
+  double solve_ms() const { return solve_ms_; }  // total [ms]
+
+ private:
+  void Solve();
+  // Keeps the last entry_revolutions revolutions (fixed ones: the next outage's entry).
+  void Trim();
+  FusedRevolution Corrected(FusedRevolution r) const;
+
+  OutageSmootherConfig config_;
+  double lateral_sigma_;
+  Eigen::Vector3d axle_;
+  Trajectory poses_;
+  std::deque<FusedRevolution> buffer_;  // in the corrected frame
+  size_t buffer_start_ = 0;             // index in poses_ of buffer_.front()
+  std::optional<size_t> outage_first_;  // buffer index of the open outage's first revolution
+  size_t outage_last_ = 0;              // and of its last unfixed one
+  int fixed_after_ = 0;                 // fixed revolutions since outage_last_
+  // corrected = correction_ * estimator's: earlier outages' yaw and translation.
+  Eigen::Isometry3d correction_ = Eigen::Isometry3d::Identity();
+  int solved_ = 0;
+  double solve_ms_ = 0;
+};
+
+}  // namespace galio
