@@ -199,11 +199,12 @@ TEST_F(OutageSmootherTest, FollowsTheEstimatorsFrameChanges) {
   EXPECT_LT(MaxError(smoother.poses(), drive_, turn), 0.25);
 }
 
-TEST_F(OutageSmootherTest, LeavesShortOutagesAndDisabledRunsAsEstimated) {
-  for (const bool enabled : {true, false}) {
+TEST_F(OutageSmootherTest, LeavesShortAndOverlongOutagesAndDisabledRunsAsEstimated) {
+  for (const int variant : {0, 1, 2}) {
     OutageSmootherConfig config = config_;
-    config.enabled = enabled;
-    if (enabled) config.min_outage_s = 10.0;  // longer than the 8 s stretch
+    if (variant == 0) config.min_outage_s = 10.0;  // the 8 s stretch is too short
+    if (variant == 1) config.max_outage_s = 5.0;   // too long
+    if (variant == 2) config.enabled = false;
     OutageSmoother smoother(config, kLateralSigma, Eigen::Vector3d::Zero());
     const Trajectory online = Feed(&smoother);
     EXPECT_EQ(smoother.outages_solved(), 0);

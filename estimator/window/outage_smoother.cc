@@ -108,6 +108,7 @@ void OutageSmoother::Add(const FusedRevolution& revolution) {
     // Nothing ties this revolution to the ones before.
     buffer_.clear();
     outage_first_.reset();
+    abandoned_ = false;
     buffer_start_ = poses_.size() - 1;
     buffer_.push_back(std::move(r));
     return;
@@ -116,12 +117,22 @@ void OutageSmoother::Add(const FusedRevolution& revolution) {
   const bool dark = !r.lidar_pose || r.weakest_sigma_m > config_.outage_sigma_m;
   const bool exit = r.lidar_pose && r.weakest_sigma_m <= config_.exit_sigma_m;
   buffer_.push_back(std::move(r));
-  if (dark) {
+  if (dark && !abandoned_) {
     if (!outage_first_) outage_first_ = buffer_.size() - 1;
     outage_last_ = buffer_.size() - 1;
     fixed_after_ = 0;
+    // Too long to hold and solve (memory and time grow with it): left as estimated, up to the
+    // next fixed revolution.
+    abandoned_ = buffer_.back().state.t - buffer_[*outage_first_].state.t > config_.max_outage_s;
+  }
+  if (abandoned_) {
+    outage_first_.reset();
+    buffer_.erase(buffer_.begin(), buffer_.end() - 1);
+    buffer_start_ = poses_.size() - 1;
+    abandoned_ = dark;
     return;
   }
+  if (dark) return;
   if (!outage_first_) {
     Trim();
     return;

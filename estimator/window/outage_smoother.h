@@ -45,6 +45,8 @@ struct OutageSmootherConfig {
   bool enabled = true;
   // Shorter outages are left as the window estimated them (centimetres of drift) [s].
   double min_outage_s = 2.0;
+  // Longer ones are left too: the batch holds every revolution's IMU and grows with it [s].
+  double max_outage_s = 300.0;
   double outage_sigma_m = 0.3;  // a registration this uncertain somewhere begins one [m]
   double exit_sigma_m = 0.05;   // ones this certain everywhere end it [m]
   // After an outage's entry, registrations tie each revolution to the previous one only along
@@ -69,6 +71,8 @@ struct OutageSmootherConfig {
     v.Bool("enabled", &enabled, "re-solve LiDAR outages once the LiDAR sees again (no GPS)");
     v.Double("min_outage_s", &min_outage_s, "s", 0.1, 1e5,
              "shortest run of not fully fixed registrations that is re-solved");
+    v.Double("max_outage_s", &max_outage_s, "s", 1, 1e5,
+             "longest run of not fully fixed registrations that is re-solved");
     v.Double("outage_sigma_m", &outage_sigma_m, "m", 1e-4, 1e3,
              "a registration whose weakest position sigma is above this is part of an outage");
     v.Double("exit_sigma_m", &exit_sigma_m, "m", 1e-4, 1e3,
@@ -137,6 +141,7 @@ class OutageSmoother {
   std::optional<size_t> outage_first_;  // buffer index of the open outage's first revolution
   size_t outage_last_ = 0;              // and of its last unfixed one
   int fixed_after_ = 0;                 // fixed revolutions since outage_last_
+  bool abandoned_ = false;              // an outage grew past max_outage_s and is not over
   // corrected = correction_ * estimator's: earlier outages' yaw and translation.
   Eigen::Isometry3d correction_ = Eigen::Isometry3d::Identity();
   int solved_ = 0;
