@@ -81,8 +81,11 @@ FusedRevolution Transformed(FusedRevolution r, const Eigen::Isometry3d& T) {
   r.state.v_world = R * r.state.v_world;
   if (r.lidar_pose) *r.lidar_pose = T * *r.lidar_pose;
   r.lidar_sqrt_info = RotateSqrtInfo(r.lidar_sqrt_info, R);
-  // The tilt is small (re-levelling keeps it under a fraction of a degree): it turns with yaw.
-  r.gravity_tilt = R.topLeftCorner<2, 2>() * r.gravity_tilt;
+  // Gravity's direction turns with the frame. To first order in the tilt (re-levelling keeps
+  // it under a fraction of a degree) Exp([ax, ay, 0]) (0, 0, -1) = (-ay, ax, -1).
+  const Eigen::Vector3d down =
+      R * Eigen::Vector3d(-r.gravity_tilt.y(), r.gravity_tilt.x(), -1.0).normalized();
+  r.gravity_tilt = Eigen::Vector2d(-down.y() / down.z(), down.x() / down.z());
   return r;
 }
 
@@ -121,9 +124,12 @@ void OutageSmoother::Add(const FusedRevolution& revolution) {
     if (!outage_first_) outage_first_ = buffer_.size() - 1;
     outage_last_ = buffer_.size() - 1;
     fixed_after_ = 0;
-    // Too long to hold and solve (memory and time grow with it): left as estimated, up to the
-    // next fixed revolution.
-    abandoned_ = buffer_.back().state.t - buffer_[*outage_first_].state.t > config_.max_outage_s;
+  }
+  // Too long to hold and solve (memory and time grow with it): left as estimated, up to the
+  // next revolution that is not dark.
+  if (outage_first_ &&
+      buffer_.back().state.t - buffer_[*outage_first_].state.t > config_.max_outage_s) {
+    abandoned_ = true;
   }
   if (abandoned_) {
     outage_first_.reset();
@@ -143,6 +149,14 @@ void OutageSmoother::Add(const FusedRevolution& revolution) {
   if (length_s >= config_.min_outage_s) Solve();
   outage_first_.reset();
   Trim();
+}
+
+void OutageSmoother::KeepExit() {
+  // What the next outage may take as its entry: only the exit. The revolutions before it were
+  // registered against the drift-laid map, or are the old entry.
+  const size_t drop = outage_last_ + 1;
+  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(drop));
+  buffer_start_ += drop;
 }
 
 void OutageSmoother::Finish() {
@@ -242,20 +256,25 @@ void OutageSmoother::Solve() {
   ceres::Solve(options, &problem, &summary);
   solve_ms_ += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                    .count();
-  if (!summary.IsSolutionUsable()) return;  // the window's estimate stays
+  if (!summary.IsSolutionUsable()) {  // the window's estimate stays
+    KeepExit();
+    return;
+  }
 
   const Eigen::Isometry3d step =
       YawAndTranslation(PoseFromArray(x[n - 1].data()), buffer_.back().state.T_world_imu);
-  for (size_t k = 0; k < n; ++k) {
+  for (size_t k = entry + 1; k < n; ++k) {
     FusedRevolution& r = buffer_[k];
     r.state = NavStateFromBlocks(r.state.t, x[k].data(), x[k].data() + 7);
-    if (k > entry) poses_[buffer_start_ + k].T_world_body = r.state.T_world_imu;
-    // The kept revolutions are the next outage's entry: their registrations move with them.
+    poses_[buffer_start_ + k].T_world_body = r.state.T_world_imu;
+    // The exit is kept as the next outage's entry (KeepExit): its registrations, relative to a
+    // map laid by the drifted state, move with it into the corrected frame.
     if (r.lidar_pose) *r.lidar_pose = step * *r.lidar_pose;
     r.lidar_sqrt_info = RotateSqrtInfo(r.lidar_sqrt_info, step.rotation());
   }
   correction_ = step * correction_;
   ++solved_;
+  KeepExit();
 }
 
 }  // namespace galio

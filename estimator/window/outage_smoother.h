@@ -127,7 +127,8 @@ class OutageSmoother {
   double solve_ms() const { return solve_ms_; }  // total [ms]
 
  private:
-  void Solve();
+  void Solve();  // then KeepExit()
+  void KeepExit();
   // Keeps the last entry_revolutions revolutions (fixed ones: the next outage's entry).
   void Trim();
   FusedRevolution Corrected(FusedRevolution r) const;
