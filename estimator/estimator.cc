@@ -7,6 +7,7 @@
 #include "estimator/geometry/so3.h"
 #include "estimator/imu/imu_preintegration.h"
 #include "estimator/initialization/gravity_alignment.h"
+#include "estimator/registration/degeneracy.h"
 
 namespace galio {
 namespace {
@@ -142,17 +143,7 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
   // it cannot observe, so the IMU alone decides them.
   Eigen::Matrix<double, 6, 6> information = reg.information;
   if (config_.project_degenerate) {
-    Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Identity();
-    for (const Eigen::Vector3d& u : reg.degeneracy.degenerate_translation) {
-      Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
-      e.head<3>() = u.normalized();
-      P -= e * e.transpose();
-    }
-    for (const Eigen::Vector3d& u : reg.degeneracy.degenerate_rotation) {
-      Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
-      e.tail<3>() = u.normalized();
-      P -= e * e.transpose();
-    }
+    const Eigen::Matrix<double, 6, 6> P = NonDegenerateProjection(reg.degeneracy);
     information = P.transpose() * information * P;
   }
   // Failure recovery: the gate's blind spot, a drifted state (lockout_detector.h).
@@ -166,6 +157,7 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
     lockout_.Observe(scan.t_end, reg.T_world_imu, counts, !accepted, dR_gyro);
     recovered = lockout_.Triggered(predicted.T_world_imu.translation(), predicted.v_world);
   }
+  if (fuse) out.fused.emplace();  // what the window fuses, for the outage smoother
   if (recovered) {
     // Re-anchored on the registration, with the run's velocity; biases and tilt start from
     // their estimates, under the recovery's priors. The window starts over from this state.
@@ -187,7 +179,6 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
   } else if (fuse) {
     PreintegratedImu imu = PreintegrateBetween(imu_, state_.t, scan.t_end, config_.imu,
                                                state_.gyro_bias, state_.accel_bias);
-    out.fused.emplace();
     out.fused->imu = imu;
     window_.Add(predicted, std::move(imu),
                 accepted ? std::optional<Eigen::Isometry3d>(reg.T_world_imu) : std::nullopt,
@@ -224,8 +215,8 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
       }
     }
   }
-  if (fuse) {
-    FusedRevolution& f = out.fused ? *out.fused : out.fused.emplace();
+  if (out.fused) {
+    FusedRevolution& f = *out.fused;
     f.state = state_;
     if (accepted) {
       f.lidar_pose = out.frame_change ? *out.frame_change * reg.T_world_imu : reg.T_world_imu;
@@ -234,10 +225,10 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
         S.leftCols<3>() = S.leftCols<3>() * out.frame_change->rotation().transpose();
       }
       f.lidar_sqrt_info = S;
+      f.weakest_sigma_m = out.weakest_sigma_m;
     }
     if (config_.window.lateral_velocity_sigma_mps > 0) f.gyro = GyroAround(imu_, scan.t_end);
     f.gravity_tilt = window_.tilt();
-    if (accepted) f.weakest_sigma_m = out.weakest_sigma_m;
   }
   const auto t_window = Clock::now();
 

@@ -62,4 +62,19 @@ DegeneracyReport AnalyzeDegeneracy(const Eigen::Matrix<double, 6, 6>& informatio
   return report;
 }
 
+Eigen::Matrix<double, 6, 6> NonDegenerateProjection(const DegeneracyReport& report) {
+  Eigen::Matrix<double, 6, 6> P = Eigen::Matrix<double, 6, 6>::Identity();
+  for (const Eigen::Vector3d& u : report.degenerate_translation) {
+    Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
+    e.head<3>() = u.normalized();
+    P -= e * e.transpose();
+  }
+  for (const Eigen::Vector3d& u : report.degenerate_rotation) {
+    Eigen::Matrix<double, 6, 1> e = Eigen::Matrix<double, 6, 1>::Zero();
+    e.tail<3>() = u.normalized();
+    P -= e * e.transpose();
+  }
+  return P;
+}
+
 }  // namespace galio

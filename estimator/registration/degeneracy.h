@@ -50,4 +50,8 @@ struct DegeneracyReport {
 DegeneracyReport AnalyzeDegeneracy(const Eigen::Matrix<double, 6, 6>& information,
                                    const DegeneracyConfig& config);
 
+// The projection in that tangent that removes the report's degenerate translation and rotation
+// directions (I - sum u u^T): P^T H P is the information without them (Zhang et al.'s remedy).
+Eigen::Matrix<double, 6, 6> NonDegenerateProjection(const DegeneracyReport& report);
+
 }  // namespace galio

@@ -42,15 +42,7 @@ Matrix6d WithoutWeakDirections(const Matrix6d& S, double max_translation_sigma_m
   weak.max_translation_sigma_m = max_translation_sigma_m;
   weak.max_rotation_sigma_deg = max_rotation_sigma_deg;
   weak.min_eigenvalue_ratio = 0;
-  const DegeneracyReport report = AnalyzeDegeneracy(S.transpose() * S, weak);
-  Matrix6d P = Matrix6d::Identity();
-  for (const Eigen::Vector3d& u : report.degenerate_translation) {
-    P.topLeftCorner<3, 3>() -= u * u.transpose();
-  }
-  for (const Eigen::Vector3d& u : report.degenerate_rotation) {
-    P.bottomRightCorner<3, 3>() -= u * u.transpose();
-  }
-  return S * P;
+  return S * NonDegenerateProjection(AnalyzeDegeneracy(S.transpose() * S, weak));
 }
 
 // The registration's information with world x, y and yaw removed: what it says of the pose
@@ -97,14 +89,10 @@ OutageSmoother::OutageSmoother(const OutageSmootherConfig& config, double latera
   CheckConfigRanges(config_, "OutageSmootherConfig");
 }
 
-FusedRevolution OutageSmoother::Corrected(FusedRevolution r) const {
-  return Transformed(std::move(r), correction_);
-}
-
 void OutageSmoother::Add(const FusedRevolution& revolution) {
   // A (re)start: an outage whose exit has begun is solved with what it has.
   if (config_.enabled && !revolution.imu) Finish();
-  FusedRevolution r = Corrected(revolution);
+  FusedRevolution r = Transformed(revolution, correction_);
   poses_.push_back({r.state.t, r.state.T_world_imu});
   if (!config_.enabled) return;
   if (!r.imu) {

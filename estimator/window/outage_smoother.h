@@ -131,7 +131,6 @@ class OutageSmoother {
   void KeepExit();
   // Keeps the last entry_revolutions revolutions (fixed ones: the next outage's entry).
   void Trim();
-  FusedRevolution Corrected(FusedRevolution r) const;
 
   OutageSmootherConfig config_;
   double lateral_sigma_;
