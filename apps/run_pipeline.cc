@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "apps/gps_input.h"
 #include "drivers/files/map_io.h"
@@ -145,12 +146,13 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
     // Without GPS the outage smoother is the whole-drive stage; its time counts as the graph's.
     FusedRevolution r;
     if (e->fused) {
-      r = *e->fused;
+      r = std::move(*e->fused);  // its IMU steps are not needed here again
+      e->fused.reset();
     } else {
       r.state = e->state;  // not fused (LiDAR-only, bootstrap): kept as it is
       r.state.t = e->t;
     }
-    smoother_->Add(r);
+    smoother_->Add(std::move(r));
   }
   // Loop closure: a revisit registered against the first visit ties the two in the graph.
   const auto t_loop = Clock::now();

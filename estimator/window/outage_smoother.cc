@@ -5,6 +5,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "estimator/common/config_check.h"
 #include "estimator/factors/imu_gravity_factor.h"
@@ -89,10 +90,10 @@ OutageSmoother::OutageSmoother(const OutageSmootherConfig& config, double latera
   CheckConfigRanges(config_, "OutageSmootherConfig");
 }
 
-void OutageSmoother::Add(const FusedRevolution& revolution) {
+void OutageSmoother::Add(FusedRevolution revolution) {
   // A (re)start: an outage whose exit has begun is solved with what it has.
   if (config_.enabled && !revolution.imu) Finish();
-  FusedRevolution r = Transformed(revolution, correction_);
+  FusedRevolution r = Transformed(std::move(revolution), correction_);
   poses_.push_back({r.state.t, r.state.T_world_imu});
   if (!config_.enabled) return;
   if (!r.imu) {

@@ -115,7 +115,7 @@ class OutageSmoother {
                  const Eigen::Vector3d& rear_axle_in_imu_m);
 
   // In order of time. May solve an outage (the one whose exit this revolution completes).
-  void Add(const FusedRevolution& revolution);
+  void Add(FusedRevolution revolution);
   // The estimator's frame changed (re-levelling): x_new = T x_old for what it gives from now on.
   void Transform(const Eigen::Isometry3d& T);
   // Solves an outage still open if a few fixed revolutions followed it.
