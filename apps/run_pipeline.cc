@@ -18,6 +18,16 @@
 namespace galio {
 namespace {
 
+// With the fixes' velocities fed into the window, gravity's tilt in the map is observable
+// through them, so it may follow the map where it bends (WindowConfig::tilt_random_walk_deg);
+// without them nothing would hold it.
+EstimatorConfig WithVelocityAiding(EstimatorConfig config, bool use_gps) {
+  if (use_gps && config.gps.velocity_aiding) {
+    config.window.tilt_random_walk_deg = config.gps.velocity_tilt_random_walk_deg;
+  }
+  return config;
+}
+
 // What one row of status.csv is written from.
 struct StatusRow {
   const ScanEstimate& e;
@@ -121,7 +131,7 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
       T_imu_lidar_(T_imu_lidar),
       options_(options),
       run_(run),
-      estimator_(config, T_imu_lidar),
+      estimator_(WithVelocityAiding(config, options.use_gps), T_imu_lidar),
       graph_(config.gps, gnss_lever_arm_m),
       printer_(options.name, stderr, !options.quiet) {
   events_.SetListener([this](const RunEvent& e) { printer_(e); });
@@ -163,6 +173,7 @@ void RunPipeline::AddFix(const GnssFix& fix) {
 
 std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
   SetStartHeight(scan);
+  FeedVelocity(scan);
   std::optional<ScanEstimate> e = estimator_.AddScan(scan);
   TakeEstimatorEvents(false);
   return AfterEstimate(scan, std::move(e));
@@ -171,6 +182,7 @@ std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan) {
 std::optional<ScanEstimate> RunPipeline::AddScan(const LidarScan& scan,
                                                  const ScanFeatures& features, double frontend_ms) {
   SetStartHeight(scan);
+  FeedVelocity(scan);
   std::optional<ScanEstimate> e = estimator_.AddScan(scan, features, frontend_ms);
   TakeEstimatorEvents(false);
   return AfterEstimate(scan, std::move(e));
@@ -198,6 +210,17 @@ void RunPipeline::CheckGpsOutage(double t_fix, double t_revolution) {
     events_.Add(std::move(e));
   }
   gps_seen_t_ = std::max(*gps_seen_t_, t_fix);
+}
+
+void RunPipeline::FeedVelocity(const LidarScan& scan) {
+  if (!options_.use_gps || !config_.gps.velocity_aiding || !graph_.aligned()) return;
+  for (const GpsMeasurement& m : pending_fixes_) {
+    if (!m.v_enu || std::abs(m.t - scan.t_end) > config_.velocity_max_offset_s) continue;
+    const Eigen::Vector3d v_odom =
+        graph_.OdometryFromEnu() * Eigen::Vector3d(m.v_enu->x(), m.v_enu->y(), 0);
+    estimator_.AddVelocity({m.t, v_odom.head<2>(), m.v_sigma_mps});
+    return;
+  }
 }
 
 void RunPipeline::SetStartHeight(const LidarScan& scan) {

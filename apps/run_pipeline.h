@@ -108,6 +108,9 @@ class RunPipeline {
   // What both AddScan forms do once the estimator has run.
   std::optional<ScanEstimate> AfterEstimate(const LidarScan& scan, std::optional<ScanEstimate> e);
   void SetStartHeight(const LidarScan& scan);
+  // A pending fix's Doppler velocity near the revolution's end, turned into the odometry frame,
+  // to the estimator before it processes the revolution (gps.velocity_aiding).
+  void FeedVelocity(const LidarScan& scan);
   // The estimator's events into the log; a gap in the fixes joining the graph at t.
   void TakeEstimatorEvents(bool final);
   void CheckGpsOutage(double t_fix, double t_revolution);

@@ -214,6 +214,7 @@ void Estimator::Fuse(Revolution* r) {
     in.information = r->information;
     in.weakest_sigma_m = r->out.weakest_sigma_m;
     in.gyro = GyroAround(imu_, t);
+    TakeMeasuredVelocity(t, &in);
     if (r->verdict.anchor) moving_.Clear();  // the old revolutions were placed with the drift
     if (imu_lost_ && !r->verdict.anchor) RestartWindow();
     gaps_.ImuFused(t, imu_lost_);
@@ -228,6 +229,18 @@ void Estimator::Fuse(Revolution* r) {
   next.t = t;
   previous_state_ = state_;
   state_ = next;
+}
+
+void Estimator::TakeMeasuredVelocity(double t, FusionInput* in) {
+  if (!pending_velocity_) return;
+  const double offset = std::abs(pending_velocity_->t - t);
+  if (offset <= config_.velocity_max_offset_s) {
+    in->velocity_xy = pending_velocity_->v_world_xy;
+    in->velocity_sigma_mps =
+        std::hypot(pending_velocity_->sigma_mps, config_.velocity_offset_accel_mps2 * offset);
+  }
+  // Used, or too old to be near any later revolution.
+  if (pending_velocity_->t <= t + config_.velocity_max_offset_s) pending_velocity_.reset();
 }
 
 NavState Estimator::FollowLidar(Revolution* r) {

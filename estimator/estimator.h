@@ -92,11 +92,24 @@ struct ScanEstimate {
   std::optional<FusedRevolution> fused;
 };
 
+// A measured horizontal velocity of the IMU in the estimator's world frame (Estimator::
+// AddVelocity): a GNSS receiver's Doppler velocity over ground, turned from ENU into the
+// odometry frame by whoever knows the alignment between them (the GPS pose graph).
+struct MeasuredVelocity {
+  double t = 0;                                          // [s]
+  Eigen::Vector2d v_world_xy = Eigen::Vector2d::Zero();  // [m/s]
+  double sigma_mps = 0;                                  // per axis [m/s]
+};
+
 class Estimator {
  public:
   Estimator(const EstimatorConfig& config, const Eigen::Isometry3d& T_imu_lidar);
 
   void AddImu(const ImuSample& sample);
+  // A measured horizontal velocity of the IMU in the estimator's world frame (a GNSS Doppler
+  // velocity turned into it): joins the window at the revolution that ends within
+  // velocity_max_offset_s of its time, the next one AddScan processes.
+  void AddVelocity(const MeasuredVelocity& v) { pending_velocity_ = v; }
   // Processes one revolution; nullopt while the estimator cannot initialise yet.
   std::optional<ScanEstimate> AddScan(const LidarScan& scan);
   // The same with the revolution's features already extracted by a FeatureExtractor with this
@@ -160,6 +173,8 @@ class Estimator {
   // Without the IMU fused: the registration is the state (velocity from the last two), and a
   // moving start's bootstrap collects it.
   NavState FollowLidar(Revolution* r);
+  // The pending measured velocity, when it is near t, into the window's input.
+  void TakeMeasuredVelocity(double t, FusionInput* in);
   void InsertScan(const FeatureCloud& features_body, const Eigen::Isometry3d& T_world_imu);
   void TrimImu();
   // Turns the whole estimate (map, window, states) about the current position so that the
@@ -183,6 +198,7 @@ class Estimator {
   MovingStart moving_start_;  // the LiDAR-only revolutions of a moving start
   MovingPointFilter moving_;
   SensorGapMonitor gaps_;
+  std::optional<MeasuredVelocity> pending_velocity_;  // AddVelocity's, not yet fused
   bool imu_lost_ = false;       // revolutions went LiDAR-only for want of IMU: restart the window
   std::vector<ImuSample> imu_;  // recent samples, sorted by time
   bool initialized_ = false;

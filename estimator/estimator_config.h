@@ -36,6 +36,10 @@ struct EstimatorConfig {
   // Gate widening per second since the last accepted registration [m/s], [deg/s]: no lockout.
   double gate_growth_mps = 0.5;
   double gate_growth_deg_per_s = 0.5;
+  // A measured velocity (AddVelocity) joins the revolution ending within this of its time [s];
+  // the vehicle's acceleration over the offset is added to its sigma [m/s^2].
+  double velocity_max_offset_s = 0.05;
+  double velocity_offset_accel_mps2 = 2.0;
   ImuNoiseConfig imu;
   InitializationConfig init;
   ReLevelConfig relevel;
@@ -55,6 +59,10 @@ struct EstimatorConfig {
   template <class V>
   void VisitParams(V& v) {
     v.Bool("use_imu", &use_imu, "fuse the IMU (false: LiDAR-only odometry)");
+    v.Double("velocity_max_offset_s", &velocity_max_offset_s, "s", 0, 1,
+             "a measured (GNSS Doppler) velocity joins the revolution ending within this of it");
+    v.Double("velocity_offset_accel_mps2", &velocity_offset_accel_mps2, "m/s^2", 0, 100,
+             "acceleration over that offset, added to the measured velocity's sigma");
     v.Int("max_ground_features", &max_ground_features, "", 0, 1000000,
           "ground points registered per scan; the road constrains only 3 dof, so a few hundred do");
     v.Bool("registration_prior", &registration_prior,

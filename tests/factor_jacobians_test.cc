@@ -23,6 +23,7 @@
 
 #include "estimator/factors/gps_displacement_factor.h"
 #include "estimator/factors/gps_position_factor.h"
+#include "estimator/factors/horizontal_velocity_factor.h"
 #include "estimator/factors/imu_gravity_factor.h"
 #include "estimator/factors/imu_preintegration_factor.h"
 #include "estimator/factors/lateral_velocity_factor.h"
@@ -277,6 +278,16 @@ std::vector<FactorCase> FactorCases() {
          return FactorAtState{std::make_unique<ImuPreintegrationFactor>(imu.preintegrated),
                               {imu.pose_i, imu.sb_i, imu.pose_j, imu.sb_j},
                               {Pose(), kEuclidean, Pose(), kEuclidean}};
+       }},
+      {"HorizontalVelocityFactor",
+       [](RandomStates* s) {
+         const Eigen::Isometry3d T = s->VehiclePose();
+         const Vector9d sb = s->SpeedBias(T.rotation());
+         const Eigen::Vector2d measured = sb.head<2>() + s->Vector<2>(0.3);
+         return FactorAtState{
+             std::make_unique<HorizontalVelocityFactor>(measured, s->Uniform(0.03, 0.3)),
+             {VectorBlock<9>(sb)},
+             {kEuclidean}};
        }},
       {"LateralVelocityFactor",
        [](RandomStates* s) {

@@ -126,4 +126,34 @@ TEST_F(MarginalPriorTest, TransformKeepsTheResidualOfTheTransformedState) {
 }
 
 }  // namespace
+TEST_F(MarginalPriorTest, TiltNoiseAddsItsVarianceToTheTiltAndKeepsTheMinimum) {
+  // A random walk of gravity's tilt between two states: the covariance of the tilt grows by q
+  // on each axis and nothing else changes; the prior's most likely state stays where it was.
+  const double q = 2.5e-5;  // (0.29 deg)^2
+  LinearPrior noisy = prior_;
+  noisy.AddTiltNoise(q);
+  const MatrixPd P_before = prior_.Information().inverse();
+  const MatrixPd P_after = noisy.Information().inverse();
+  MatrixPd expected = P_before;
+  expected.bottomRightCorner<2, 2>() += q * Eigen::Matrix2d::Identity();
+  EXPECT_LT((P_after - expected).cwiseAbs().maxCoeff(), 1e-9 * P_before.cwiseAbs().maxCoeff());
+  const VectorPd min_before = prior_.J.colPivHouseholderQr().solve(-prior_.r0);
+  const VectorPd min_after = noisy.J.colPivHouseholderQr().solve(-noisy.r0);
+  EXPECT_LT((min_after - min_before).norm(), 1e-9);
+}
+
+TEST_F(MarginalPriorTest, TiltNoiseOnARankDeficientPriorKeepsItsNullSpace) {
+  // Marginal priors often say nothing in some directions (a dark road's position along it):
+  // those stay free, and the tilt still loosens.
+  LinearPrior deficient = prior_;
+  deficient.J.col(0).setZero();  // nothing about dp_x
+  deficient.AddTiltNoise(1e-4);
+  EXPECT_LT(deficient.J.col(0).norm(), 1e-9);
+  const MatrixPd L = deficient.Information();
+  const double tilt_information_before = prior_.Information().bottomRightCorner<2, 2>().trace();
+  const double tilt_information_after = L.bottomRightCorner<2, 2>().trace();
+  EXPECT_LT(tilt_information_after, tilt_information_before);
+  EXPECT_TRUE(deficient.r0.allFinite());
+}
+
 }  // namespace galio

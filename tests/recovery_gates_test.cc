@@ -69,6 +69,63 @@ TEST(FailureDetector, RejectsAJumpAndAcceptsWithoutTheImu) {
   EXPECT_TRUE(detector.Unchecked(1.0, reg).accepted);
 }
 
+// A drive the state thinks is at 3 m/s while registrations good to `sigma_m` in every direction
+// (or flagged degenerate) say 5 m/s, 0.2 m higher and slightly rolled: the verdict of the last
+// revolution, or of the first that re-anchored.
+FailureVerdict DriftedDrive(double sigma_m, bool degenerate) {
+  FailureDetector detector(Limits(), RecoveryConfig());
+  FailureVerdict v;
+  for (int k = 1; k <= 15 && !v.anchor; ++k) {
+    NavState state, predicted;
+    state.t = 0.1 * (k - 1);
+    predicted.t = 0.1 * k;
+    state.T_world_imu = Ahead(0.3 * (k - 1));  // every registration rejected: the IMU carries it
+    predicted.T_world_imu = Ahead(0.3 * k);
+    predicted.v_world = Eigen::Vector3d(3, 0, 0);
+    ScanToMapResult reg;
+    reg.success = true;
+    reg.T_world_imu = Ahead(0.5 * k);
+    reg.T_world_imu.translation().z() = 0.2;
+    reg.T_world_imu.linear() =
+        Eigen::AngleAxisd(DegToRad(0.3), Eigen::Vector3d::UnitX()).toRotationMatrix();
+    reg.degeneracy.translation_eigenvalues = Eigen::Vector3d::Constant(std::pow(sigma_m, -2));
+    reg.degeneracy.degenerate = degenerate;
+    v = detector.Judge(predicted.t, state, predicted, reg);
+  }
+  return v;
+}
+
+TEST(FailureDetector, RegistrationsGoodToACentimetreReAnchorTheWholePose) {
+  const FailureVerdict v = DriftedDrive(0.01, false);
+  ASSERT_TRUE(v.anchor);
+  EXPECT_FALSE(v.horizontal_anchor);
+  EXPECT_NEAR(v.anchor->T_world_imu.translation().z(), 0.2, 1e-12);
+  EXPECT_NEAR(v.anchor->v_world.x(), 5.0, 1e-6);
+}
+
+TEST(FailureDetector, QuayRegistrationsReAnchorOnlyTheHorizontalPositionAndVelocity) {
+  // 3 cm: too weak to trust their height and tilt, which the drifted state's own ground gave.
+  const FailureVerdict v = DriftedDrive(0.03, false);
+  ASSERT_TRUE(v.anchor);
+  EXPECT_TRUE(v.horizontal_anchor);
+  EXPECT_TRUE(v.accepted);
+  const Eigen::Vector3d p = v.anchor->T_world_imu.translation();
+  EXPECT_NEAR(p.z(), 0.0, 1e-12);  // the prediction's height
+  EXPECT_GT(p.x(), 4.5);           // where the registrations are, 0.5 m per revolution
+  EXPECT_TRUE(v.anchor->T_world_imu.linear().isIdentity(1e-12));  // the prediction's attitude
+  EXPECT_NEAR(v.anchor->v_world.x(), 5.0, 1e-6);
+  EXPECT_NEAR(v.anchor->v_world.z(), 0.0, 1e-12);
+}
+
+TEST(FailureDetector, SlidingOrLooseRegistrationsNeverReAnchor) {
+  EXPECT_FALSE(DriftedDrive(0.03, true).anchor);   // flagged degenerate: they slide
+  EXPECT_FALSE(DriftedDrive(0.08, false).anchor);  // beyond the second tier's 5 cm
+  RecoveryConfig off;
+  off.horizontal_max_translation_sigma_m = 0;  // the tier off
+  FailureDetector detector(Limits(), off);     // and the configuration is valid
+  SUCCEED();
+}
+
 GpsFixGateConfig FixGate() {
   GpsFixGateConfig config;
   config.gate_chi2 = 13.82;

@@ -1,5 +1,8 @@
 #include "estimator/factors/marginal_prior_factor.h"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+
 #include "estimator/factors/pose_manifold.h"
 #include "estimator/geometry/so3.h"
 
@@ -16,6 +19,21 @@ void LinearPrior::Transform(const Eigen::Isometry3d& T, const Eigen::Vector2d& t
   // dx_old = R^T dx_new for the world-frame blocks, so J_new = J_old R^T there.
   J.middleCols<3>(0) = J.middleCols<3>(0) * T.linear().transpose();
   J.middleCols<3>(6) = J.middleCols<3>(6) * T.linear().transpose();
+}
+
+void LinearPrior::AddTiltNoise(double q) {
+  if (!(q > 0)) return;
+  // The prior's minimum (least squares, J may be rank-deficient) stays the minimum.
+  const VectorPd dx_min = J.completeOrthogonalDecomposition().solve(-r0);
+  const MatrixPd L = J.transpose() * J;
+  const Eigen::Matrix<double, kPriorSize, 2> LE = L.rightCols<2>();
+  const Eigen::Matrix2d M = Eigen::Matrix2d::Identity() / q + LE.bottomRows<2>();
+  MatrixPd L_new = L - LE * M.ldlt().solve(LE.transpose());
+  L_new = 0.5 * (L_new + L_new.transpose());
+  const Eigen::SelfAdjointEigenSolver<MatrixPd> eig(L_new);
+  const VectorPd d = eig.eigenvalues().cwiseMax(0.0);
+  J = d.cwiseSqrt().asDiagonal() * eig.eigenvectors().transpose();
+  r0 = -J * dx_min;
 }
 
 bool MarginalPriorFactor::Evaluate(double const* const* parameters, double* residuals,

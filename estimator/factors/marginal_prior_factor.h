@@ -35,6 +35,10 @@ struct LinearPrior {
   // moves with it, and the world-frame parts of the tangent (dp, dv) turn.
   void Transform(const Eigen::Isometry3d& T, const Eigen::Vector2d& tilt_change);
   MatrixPd Information() const { return J.transpose() * J; }
+  // Process noise of variance q [rad^2] on each tilt component: the information becomes that
+  // of the covariance plus q on the tilt block, (L^-1 + E q E^T)^-1 = L - L E (I/q + E^T L E)^-1
+  // E^T L (Woodbury; L may be singular), with the prior's minimum kept where it was.
+  void AddTiltNoise(double q);
 };
 
 class MarginalPriorFactor : public ceres::SizedCostFunction<kPriorSize, 7, 9, 2> {

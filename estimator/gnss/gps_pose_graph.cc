@@ -169,8 +169,11 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   // of the time since the last accepted fix (a jump or a multipath bias moves the positions,
   // not the Doppler). On the odometry alone, which may drift beyond what it claims, a
   // persistent disagreement is believed (doubt statistic 0: a recovery).
-  const double doubt_chi2 =
-      VelocityCoverageSinceTrusted() >= 0.5 ? gate_.DoubtChi2(fix, predicted, odometry_sigma) : 0.0;
+  // The second witness must also vouch for the odometry: a prediction that strays from the
+  // path the velocities integrate to is itself in doubt.
+  const bool witnessed =
+      VelocityCoverageSinceTrusted() >= 0.5 && !DopplerContradictsOdometrySinceTrusted();
+  const double doubt_chi2 = witnessed ? gate_.DoubtChi2(fix, predicted, odometry_sigma) : 0.0;
   const GpsFixGate::Decision decision = gate_.Decide(rec.chi2, doubt_chi2);
   TrackWrongFixes(decision, fix.t, (fix.p_enu - predicted).head<2>().norm(), odometry_sigma);
   if (decision == GpsFixGate::Decision::kRejected ||
@@ -310,6 +313,33 @@ double GpsPoseGraph::VelocityCoverageSinceTrusted() const {
   return span > 0 ? covered / span : 0.0;
 }
 
+bool GpsPoseGraph::DopplerContradictsOdometrySinceTrusted() const {
+  // Fix pair by fix pair: the odometry's own antenna path (the graph's is bent by the fixes'
+  // noise), turned into ENU as the graph holds the first pose, against the velocities'
+  // displacement. A turn makes one or two pairs disagree (the displacement assumes the velocity
+  // changes linearly between fixes); a diverged odometry disagrees at nearly every pair.
+  int pairs = 0, contradicting = 0;
+  for (size_t k = last_accepted_fix_ + 1; k < fixes_.size(); ++k) {
+    if (!HasVelocityPair(k, k + 1 == fixes_.size())) continue;
+    const Attachment& a = attachments_[k - 1];
+    const Attachment& b = attachments_[k];
+    const Node& na = *nodes_[a.node];
+    const Node& nb = *nodes_[b.node];
+    const Eigen::Matrix3d R_enu_odom =
+        NodePose(a.node).linear() * na.T_odom_imu.linear().transpose();
+    const Eigen::Vector3d path =
+        R_enu_odom * (nb.T_odom_imu * b.lever_arm - na.T_odom_imu * a.lever_arm);
+    const GpsMeasurement& ma = fixes_[k - 1].measurement;
+    const GpsMeasurement& mb = fixes_[k].measurement;
+    const Eigen::Vector2d doppler = 0.5 * (mb.t - ma.t) * (*ma.v_enu + *mb.v_enu);
+    ++pairs;
+    if ((path.head<2>() - doppler).norm() > kContradictionSigmas * DisplacementSigma(k)) {
+      ++contradicting;
+    }
+  }
+  return contradicting >= kMinContradictingPairs && 2 * contradicting >= pairs;
+}
+
 double GpsPoseGraph::OdometrySigmaSinceTrusted() const {
   // Fix by fix since the last accepted one: what the doubtful steps between two fixes may have
   // drifted (summed: a drift), unless the two fixes' velocities pin that displacement better
@@ -407,6 +437,11 @@ Trajectory GpsPoseGraph::Poses() const {
 Eigen::Isometry3d GpsPoseGraph::LatestPose() const {
   if (nodes_.empty()) throw std::logic_error("GpsPoseGraph: no pose yet");
   return NodePose(nodes_.size() - 1);
+}
+
+Eigen::Matrix3d GpsPoseGraph::OdometryFromEnu() const {
+  if (nodes_.empty()) throw std::logic_error("GpsPoseGraph: no pose yet");
+  return nodes_.back()->T_odom_imu.linear() * LatestPose().linear().transpose();
 }
 
 }  // namespace galio

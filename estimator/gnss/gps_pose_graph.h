@@ -57,9 +57,16 @@ class PoseManifold;
 
 struct GpsFusionConfig {
   GpsNoiseConfig noise;
-  double min_alignment_distance_m = 30.0;            // travel before the yaw is estimated [m]
-  int min_alignment_fixes = 10;                      // fixes before the yaw is estimated [-]
-  double max_alignment_yaw_sigma_deg = 1.0;          // align once the yaw is known this well [deg]
+  double min_alignment_distance_m = 30.0;    // travel before the yaw is estimated [m]
+  int min_alignment_fixes = 10;              // fixes before the yaw is estimated [-]
+  double max_alignment_yaw_sigma_deg = 1.0;  // align once the yaw is known this well [deg]
+  // Feed the fixes' Doppler velocities back into the LiDAR-inertial window (RunPipeline): the
+  // speed along a featureless road, which the LiDAR cannot see.
+  bool velocity_aiding = true;
+  // With them, the window's tilt random walk (WindowConfig::tilt_random_walk_deg): on 7 harbor
+  // seeds 0.01 kept every drive within 5.2 m of the truth where 0 let one diverge by kilometres
+  // and 0.03 gave two 9-15 m excursions [deg/sqrt(s)].
+  double velocity_tilt_random_walk_deg = 0.01;
   double odometry_translation_sigma_m = 0.005;       // per revolution [m]
   double odometry_translation_sigma_per_m = 0.0001;  // plus this per metre of the step [m/m]
   // Per revolution [deg]; about the odometry's measured heading random walk (docs/tuning.md).
@@ -94,6 +101,10 @@ struct GpsFusionConfig {
   template <class V>
   void VisitParams(V& v) {
     v.Group("noise", &noise);
+    v.Bool("velocity_aiding", &velocity_aiding,
+           "feed the fixes' Doppler velocities into the LiDAR-inertial window once aligned");
+    v.Double("velocity_tilt_random_walk_deg", &velocity_tilt_random_walk_deg, "deg/sqrt(s)", 0, 10,
+             "with velocity aiding, the random walk of gravity's tilt in the map frame");
     v.Double("min_alignment_distance_m", &min_alignment_distance_m, "m", 0, 1e5,
              "travel before the odometry frame is aligned to ENU");
     v.Int("min_alignment_fixes", &min_alignment_fixes, "", 2, 100000,
@@ -189,6 +200,9 @@ class GpsPoseGraph {
   // Every pose as the graph holds it now (ENU once aligned).
   Trajectory Poses() const;
   Eigen::Isometry3d LatestPose() const;
+  // The rotation from ENU into the odometry frame at the newest pose (the alignment's yaw and
+  // what the graph has bent since).
+  Eigen::Matrix3d OdometryFromEnu() const;
   // The pose of the revolution at exactly time t, nullopt when there is none.
   std::optional<Eigen::Isometry3d> PoseAt(double t) const;
   std::vector<LoopConstraint> Loops() const;
@@ -247,6 +261,14 @@ class GpsPoseGraph {
   // The fraction of the time since the last accepted fix, up to the newest, that consecutive
   // fixes' velocities cover (HasVelocityPair) [-].
   double VelocityCoverageSinceTrusted() const;
+  // Whether the odometry's antenna path since the last accepted fix contradicts the one the
+  // fixes' velocities integrate to, at half the pairs of fixes or more (and at least
+  // kMinContradictingPairs), each beyond kContradictionSigmas of its displacement sigma. The
+  // graph's displacement terms are robust (Cauchy), so a diverged odometry outweighs them and
+  // claims a small error however far it went: then it, not the GPS, is what is wrong.
+  bool DopplerContradictsOdometrySinceTrusted() const;
+  static constexpr double kContradictionSigmas = 4.0;
+  static constexpr int kMinContradictingPairs = 3;
   // The gate's verdict on the newest fix: follows the stretch of fixes judged wrong.
   void TrackWrongFixes(GpsFixGate::Decision decision, double t, double offset_m, double sigma_m);
   Eigen::Isometry3d NodePose(size_t i) const;

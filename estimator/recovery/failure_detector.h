@@ -4,7 +4,9 @@
 //    prediction: a wrong match, and the IMU carries the revolution;
 //  - the lock-out detector (lockout_detector.h) catches the gate's blind spot, a state that
 //    drifted: a steady run of confident registrations the gate rejects. The state is then
-//    re-anchored on the LiDAR (the anchor below) and the window starts over from it.
+//    re-anchored on the LiDAR (the anchor below) and the window starts over from it. Runs of
+//    registrations too weak for that (the open quay's) re-anchor the horizontal position and
+//    velocity only.
 // The GPS side's failure handling, the fix gate and its recovery, is gps_fix_gate.h.
 #pragma once
 
@@ -22,8 +24,10 @@ namespace galio {
 struct FailureVerdict {
   bool accepted = false;  // the registration is fused (always, with an anchor)
   // A recovery: the IMU prediction with the registration's pose and the velocity of the run of
-  // registrations that contradicted the state. The window restarts from it.
+  // registrations that contradicted the state (for a horizontal one, only their horizontal
+  // parts). The window restarts from it.
   std::optional<NavState> anchor;
+  bool horizontal_anchor = false;  // the anchor kept the state's height, tilt and heading
   // The registration minus the IMU prediction, in the predicted IMU frame [m] (what the gate
   // judged); zero without a registration or without the IMU.
   Eigen::Vector3d offset_body = Eigen::Vector3d::Zero();
@@ -44,7 +48,8 @@ class FailureDetector {
  private:
   RecoveryConfig config_;
   RegistrationGate gate_;
-  LockoutDetector lockout_;
+  LockoutDetector lockout_;     // registrations good to max_translation_sigma_m
+  LockoutDetector horizontal_;  // good to horizontal_max_translation_sigma_m
 };
 
 }  // namespace galio

@@ -26,6 +26,11 @@ struct RecoveryConfig {
   double max_run_span_s = 2.0;
   // Counts only with every position sigma below this [m]; looser let wrong runs re-anchor.
   double max_translation_sigma_m = 0.015;
+  // The second tier: a run of registrations each fixed to this in every direction [m] (the
+  // open quay's 2-5 cm) re-anchors only what they are sure of, the horizontal position and
+  // velocity; height, tilt and heading stay the state's. At 5 cm re-anchoring everything bent
+  // a harbor drive's height by 17 m; 0 turns the tier off.
+  double horizontal_max_translation_sigma_m = 0.05;
   double max_rotation_mismatch_deg = 0.5;  // consecutive turns agree with the gyro to this [deg]
   // RMS of the run's positions about a parabola in time [m]; drifted de-skew scatters 0.1-0.2 m.
   double max_path_rms_m = 0.2;
@@ -48,6 +53,9 @@ struct RecoveryConfig {
              "time the run of registrations may span");
     v.Double("max_translation_sigma_m", &max_translation_sigma_m, "m", 1e-4, 10,
              "a registration counts when every direction is this well fixed");
+    v.Double("horizontal_max_translation_sigma_m", &horizontal_max_translation_sigma_m, "m", 0, 10,
+             "a registration counts for a horizontal re-anchoring when every direction is this "
+             "well fixed (0: off)");
     v.Double("max_rotation_mismatch_deg", &max_rotation_mismatch_deg, "deg", 1e-3, 90,
              "consecutive registrations turn as the gyro says to within this");
     v.Double("max_path_rms_m", &max_path_rms_m, "m", 1e-4, 10,

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "common/units.h"
+#include "estimator/factors/horizontal_velocity_factor.h"
 #include "estimator/factors/imu_gravity_factor.h"
 #include "estimator/factors/imu_preintegration_factor.h"
 #include "estimator/factors/lateral_velocity_factor.h"
@@ -19,6 +20,9 @@ namespace {
 
 // The LiDAR pose factor's robust loss, in the window and when it is marginalised.
 constexpr double kLidarHuberScale = 3.0;
+// The measured velocity's (a Doppler velocity can be off in a multipath burst): beyond three
+// sigma it pulls with a constant force, so a few of them bring back a drifted state.
+constexpr double kVelocityHuberScale = 3.0;
 
 }  // namespace
 
@@ -30,6 +34,8 @@ struct SlidingWindow::State {
   std::optional<Eigen::Isometry3d> lidar_pose;
   Eigen::Matrix<double, 6, 6> lidar_sqrt_info = Eigen::Matrix<double, 6, 6>::Zero();
   std::optional<Eigen::Vector3d> gyro;  // [rad/s] at t, for the lateral-velocity constraint
+  std::optional<Eigen::Vector2d> v_xy;  // [m/s] a measured horizontal velocity (world frame)
+  double v_sigma_mps = 0;               // its sigma per axis
 };
 
 SlidingWindow::SlidingWindow(const WindowConfig& config, const ImuNoiseConfig& noise)
@@ -110,6 +116,12 @@ LinearPrior SlidingWindow::FirstPrior(const State& s) const {
   return prior;
 }
 
+void SlidingWindow::ObserveNewestVelocity(const Eigen::Vector2d& v_world_xy, double sigma_mps) {
+  if (states_.empty() || !(sigma_mps > 0) || !v_world_xy.allFinite()) return;
+  states_.back()->v_xy = v_world_xy;
+  states_.back()->v_sigma_mps = sigma_mps;
+}
+
 bool SlidingWindow::MarginalizeOldest() {
   State& drop = *states_[0];
   State& keep = *states_[1];
@@ -138,6 +150,11 @@ bool SlidingWindow::MarginalizeOldest() {
       return false;
     }
   }
+  if (drop.v_xy) {
+    const HorizontalVelocityFactor f(*drop.v_xy, drop.v_sigma_mps);
+    const ceres::HuberLoss loss(kVelocityHuberScale);
+    if (!m.Add(f, &loss, {{drop.speed_bias, Slot::kDropSpeedBias}})) return false;
+  }
   const ImuGravityFactor imu(*keep.imu);
   if (!m.Add(imu, nullptr,
              {{drop.pose, Slot::kDropPose},
@@ -148,6 +165,10 @@ bool SlidingWindow::MarginalizeOldest() {
     return false;
   }
   prior_ = m.Marginalize(keep.pose, keep.speed_bias, tilt_);
+  if (config_.tilt_random_walk_deg > 0) {
+    const double sigma = DegToRad(config_.tilt_random_walk_deg);
+    prior_->AddTiltNoise(sigma * sigma * (keep.t - drop.t));
+  }
   return true;
 }
 
@@ -203,6 +224,10 @@ bool SlidingWindow::Optimize() {
                                                              config_.lateral_velocity_sigma_mps),
                                nullptr, s.pose, s.speed_bias);
     }
+    if (s.v_xy && (i > 0 || config_.marginalize)) {
+      problem.AddResidualBlock(HorizontalVelocityFactor::Create(*s.v_xy, s.v_sigma_mps),
+                               new ceres::HuberLoss(kVelocityHuberScale), s.speed_bias);
+    }
     if (s.imu && i > 0) {
       State& prev = *states_[i - 1];
       problem.AddResidualBlock(ImuGravityFactor::Create(*s.imu), nullptr, prev.pose,
@@ -256,6 +281,9 @@ void SlidingWindow::Transform(const Eigen::Isometry3d& T, const Eigen::Vector2d&
       R6.block<3, 3>(0, 0) = T.linear();
       s->lidar_sqrt_info = s->lidar_sqrt_info * R6.transpose();
     }
+    // A re-levelling turns by a fraction of a degree: the measurement's horizontal part turns
+    // with the frame, its vertical part (none measured) is neglected.
+    if (s->v_xy) *s->v_xy = (T.linear() * Eigen::Vector3d(s->v_xy->x(), s->v_xy->y(), 0)).head<2>();
   }
 }
 

@@ -43,6 +43,12 @@ struct WindowConfig {
   // The rear axle's sideways speed sigma [m/s] (lateral_velocity_factor.h); 0: off.
   double lateral_velocity_sigma_mps = 0.05;
   Eigen::Vector3d rear_axle_in_imu_m = Eigen::Vector3d(-1.35, 0.0, -1.02);  // scenes/vehicle.xml
+  // Random walk of gravity's tilt in the world frame [deg/sqrt(s)], added to the prior at each
+  // marginalisation; 0: the tilt is a constant. The frame is the map's, and the map is laid by
+  // the state: where the LiDAR sees only the road, each revolution levels on ground the drift
+  // itself laid, so the map bends and gravity's direction in it wanders (a tenth of a degree
+  // per half minute on the open harbor), which a constant tilt cannot follow.
+  double tilt_random_walk_deg = 0.0;
   double repropagate_gyro_bias = 2e-3;   // re-integrate when the bias moved this far [rad/s]
   double repropagate_accel_bias = 0.05;  // [m/s^2]
 
@@ -76,6 +82,8 @@ struct WindowConfig {
              "sigma of the rear axle's sideways speed (0: no non-holonomic constraint)");
     v.Vec3("rear_axle_in_imu_m", &rear_axle_in_imu_m, "m",
            "centre of the rear axle in the IMU frame");
+    v.Double("tilt_random_walk_deg", &tilt_random_walk_deg, "deg/sqrt(s)", 0, 10,
+             "random walk of gravity's tilt in the map frame (0: constant)");
     v.Double("repropagate_gyro_bias", &repropagate_gyro_bias, "rad/s", 0, 1,
              "gyro bias change that triggers re-integration");
     v.Double("repropagate_accel_bias", &repropagate_accel_bias, "m/s^2", 0, 10,
@@ -96,6 +104,10 @@ class SlidingWindow {
            const std::optional<Eigen::Isometry3d>& lidar_pose,
            const Eigen::Matrix<double, 6, 6>& information,
            const std::optional<Eigen::Vector3d>& gyro = std::nullopt);
+
+  // A measured horizontal velocity of the newest state (HorizontalVelocityFactor): x and y of
+  // the IMU's velocity in the world frame [m/s], with its sigma per axis [m/s].
+  void ObserveNewestVelocity(const Eigen::Vector2d& v_world_xy, double sigma_mps);
 
   // Starts over (failure recovery): every state and the prior are dropped; the next Add begins
   // a new window whose first prior has these sigmas on velocity, biases and gravity's tilt

@@ -26,6 +26,7 @@ FusionResult WindowFusion::Fuse(const FusionInput& in, const std::vector<ImuSamp
                                     : std::nullopt,
                 in.information, in.gyro);
   }
+  if (in.velocity_xy) window->ObserveNewestVelocity(*in.velocity_xy, in.velocity_sigma_mps);
   out.solved = window->Optimize();
   out.state = window->newest();
   if (in.verdict.accepted) {

@@ -27,6 +27,9 @@ struct FusionInput {
   Eigen::Matrix<double, 6, 6> information = Eigen::Matrix<double, 6, 6>::Zero();
   double weakest_sigma_m = 0;           // the registration's [m] (ScanEstimate's)
   std::optional<Eigen::Vector3d> gyro;  // [rad/s] reading at t, bias included
+  // A measured horizontal velocity at t (world frame) and its sigma per axis [m/s].
+  std::optional<Eigen::Vector2d> velocity_xy;
+  double velocity_sigma_mps = 0;
 };
 
 struct FusionResult {
