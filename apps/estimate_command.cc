@@ -90,6 +90,17 @@ void ReportDroppedRows(const DatasetReader& dataset, InputFaults* faults) {
   for (const RunEvent& e : dataset.dropped_rows()) faults->Add(e, "dropped " + e.detail);
 }
 
+// Bytes the GNSS decoder skipped: one event over the log's span (the decoder counts, it does not
+// say where), its fixes all kept.
+void ReportGnssSkipped(const DatasetReader& dataset, const GpsInput& gps, InputFaults* faults) {
+  const std::string skipped = GnssSkippedText(gps.counters);
+  if (skipped.empty()) return;
+  const double t0 = gps.fixes.front().t, t1 = gps.fixes.back().t;
+  const std::string what = dataset.Path("gnss.nmea") + ": skipped " + skipped + "; " +
+                           std::to_string(gps.fixes.size()) + " fixes read";
+  faults->Add({t0, t1 - t0, "gnss_garbage", "skipped", what}, what);
+}
+
 void PrintSummary(const EstimateOptions& o, const PipelineSummary& s, size_t revolutions, bool gps,
                   const InputFaults& faults) {
   std::printf("trajectory: %s/trajectory.tum (%zu poses of %zu revolutions)\n", o.out_dir.c_str(),
@@ -161,6 +172,7 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   ProgressBar bar("estimate", !o.quiet);
   InputFaults faults("estimate", &pipeline.events());
   ReportDroppedRows(dataset, &faults);
+  if (gps) ReportGnssSkipped(dataset, *gps, &faults);
   const size_t n = RevolutionsWithin(dataset, o.duration_s);
   const size_t used = FeedRevolutions(dataset, n, config, &pipeline, &bar, &faults);
   bar.Finish();

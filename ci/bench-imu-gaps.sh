@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Usage: ci/bench-imu-gaps.sh GALIO DATASET OUT [T0_S] [GAPS_S...]
 # The IMU-gap benchmark of issue 16: DATASET (a full drive, e.g. /work/data/industrial-21)
-# copied with hard links into OUT/gap-G with the imu.csv rows inside (T0, T0 + G) cut out,
+# copied with hard links into OUT/gap-G with the imu.csv rows inside (T0, T0 + G) cut out
+# (ci/inject-fault.py imu-gap),
 # `galio estimate` with and without GPS on each and on the clean drive, and the SE(3)-aligned
 # position error of each trajectory.tum against the truth, next to the clean run's.
 # Defaults: T0 = 100 s, gaps 0.1 0.5 2 s.
 set -euo pipefail
+inject="$(dirname "$(readlink -f "$0")")/inject-fault.py"
 galio="$(readlink -f "$1")"; data="$(readlink -f "$2")"; out="$3"; shift 3
 t0="${1:-100}"; [ $# -gt 0 ] && shift
 gaps=("$@"); [ ${#gaps[@]} -eq 0 ] && gaps=(0.1 0.5 2)
@@ -26,9 +28,8 @@ for mode in gps nogps; do
   for g in "${gaps[@]}"; do
     d="$out/gap-$g"
     if [ ! -f "$d/imu.csv" ]; then
-      rm -rf "$d"; cp -al "$data" "$d"; rm "$d/imu.csv"
-      awk -F, -v a="$t0" -v b="$(echo "$t0 + $g" | bc -l)" 'NR == 1 || !($1 > a && $1 < b)' \
-        "$data/imu.csv" > "$d/imu.csv"
+      rm -rf "$d"
+      python3 "$inject" "$data" "$d" imu-gap --t0 "$t0" --duration "$g" >/dev/null
     fi
     run "$d" "$out/run-$g-$mode" "$mode" || continue
     events=$(tail -n +2 "$out/run-$g-$mode/events.csv" | cut -d, -f2,3,4 | tr '\n' ' ')
