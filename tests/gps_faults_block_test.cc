@@ -108,7 +108,8 @@ std::string ShiftNorth(const std::string& sentence, double metres) {
   if (!PositionSentence(f, &sod, &i)) return sentence;
   const double lat = std::stoi(f[i].substr(0, 2)) + std::stod(f[i].substr(2)) / 60.0;
   const double phi = lat * M_PI / 180, e2 = 6.69437999014e-3;
-  const double meridian_radius = 6378137.0 * (1 - e2) / std::pow(1 - e2 * std::sin(phi) * std::sin(phi), 1.5);
+  const double meridian_radius =
+      6378137.0 * (1 - e2) / std::pow(1 - e2 * std::sin(phi) * std::sin(phi), 1.5);
   const double moved = lat + metres / meridian_radius * 180 / M_PI;
   const int decimals = static_cast<int>(f[i].size() - f[i].find('.') - 1);
   const int deg = static_cast<int>(moved);
@@ -240,7 +241,8 @@ TEST_F(GpsFaultsBlock, AFortySecondHundredMetreJumpIsRejectedThroughout) {
   EXPECT_NE(r.output.find("events: 1 gps_wrong"), std::string::npos) << r.output;
 
   // Every jumped fix rejected, and every fix of the clean run outside the jump judged the same.
-  const std::vector<GpsRow> fixes = ReadGps(run / "gps.csv"), clean = ReadGps(CleanRun() / "gps.csv");
+  const std::vector<GpsRow> fixes = ReadGps(run / "gps.csv"),
+                            clean = ReadGps(CleanRun() / "gps.csv");
   ASSERT_EQ(fixes.size(), clean.size());
   int jumped = 0;
   for (size_t i = 0; i < fixes.size(); ++i) {
@@ -269,8 +271,8 @@ TEST_F(GpsFaultsBlock, AFortySecondHundredMetreJumpIsRejectedThroughout) {
   const double sigma_h = MedianSigmaH(clean);
   const double e_clean = Se3MeanError(Clean() / "ground_truth.tum", CleanRun() / "trajectory.tum");
   const double e_jump = Se3MeanError(Clean() / "ground_truth.tum", run / "trajectory.tum");
-  std::printf("SE(3) mean error: clean %.3f m, 40 s jump %.3f m (bound +%.3f m)\n", e_clean,
-              e_jump, sigma_h / std::sqrt(jumped));
+  std::printf("SE(3) mean error: clean %.3f m, 40 s jump %.3f m (bound +%.3f m)\n", e_clean, e_jump,
+              sigma_h / std::sqrt(jumped));
   EXPECT_LT(e_jump, e_clean + sigma_h / std::sqrt(jumped));
 }
 
@@ -303,8 +305,9 @@ TEST_F(GpsFaultsBlock, ASixtySecondOutageIsCarriedByTheOdometry) {
   const double e_odometry = Se3MeanError(truth, CleanRun() / "trajectory_odometry.tum");
   const double e_outage = Se3MeanError(truth, run / "trajectory.tum");
   const double bound = e_clean + e_odometry + MedianSigmaH(clean) / std::sqrt(60.0);
-  std::printf("SE(3) mean error: clean %.3f m (odometry %.3f m), 60 s outage %.3f m (bound %.3f m)\n",
-              e_clean, e_odometry, e_outage, bound);
+  std::printf(
+      "SE(3) mean error: clean %.3f m (odometry %.3f m), 60 s outage %.3f m (bound %.3f m)\n",
+      e_clean, e_odometry, e_outage, bound);
   EXPECT_LT(e_outage, bound);
 }
 

@@ -144,6 +144,24 @@ TEST_F(InterruptCli, StalePartialOfADeadProcessIsRemovedOneOfALiveProcessKept) {
   EXPECT_NE(r.output.find(dead), std::string::npos) << r.output;
 }
 
+TEST_F(InterruptCli, StalePartialOfAKilledEstimateIsRemovedByTheNextEstimate) {
+  // What a SIGKILLed `galio estimate` leaves: its staging folder, half written.
+  const Result sim =
+      Galio("simulate --scene block --duration 3 --no-render --out " + (dir_ / "data").string());
+  ASSERT_EQ(sim.status, 0) << sim.output;
+  const std::string stale = "run.partial-" + std::to_string(DeadPid());
+  fs::create_directories(dir_ / stale);
+  std::ofstream(dir_ / stale / "status.csv") << "t,status\n0.2,track";
+  const Result r = Galio("estimate " + (dir_ / "data").string() + " --no-gps --no-map --out " +
+                         (dir_ / "run").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / stale));
+  EXPECT_TRUE(fs::exists(dir_ / "run" / "trajectory.tum"));
+  EXPECT_TRUE(NoPartialOf("run"));
+  EXPECT_NE(r.output.find("removed 1 partial folder(s)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(stale), std::string::npos) << r.output;
+}
+
 TEST_F(InterruptCli, NanDurationIsABadOptionValueForEveryCommand) {
   const std::string out = " --out " + (dir_ / "out").string();
   for (const std::string& command :
