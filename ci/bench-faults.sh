@@ -13,7 +13,8 @@
 # FAULTS_DIR: the faulted copies (hard links to the clean files but for the file the fault
 #   changes: little disk; same file system as the datasets), the runs and the results (default:
 #   a temporary folder). A second call with the same FAULTS_DIR reuses what is there: only the
-#   missing runs are made, so an interrupted benchmark resumes.
+#   missing runs are made, so an interrupted benchmark resumes. TABLE_ONLY=1: no run, the tables
+#   of the results there are.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 galio="$(readlink -f "${GALIO:-./build/apps/galio}")"
@@ -59,7 +60,8 @@ function median(a, n,   i, j, t) {
 }
 END {
   if (n == 0) exit
-  runs = k "/" n
+  runs = (k + 0) "/" n
+  gsub("~", " ", why); sub(/^exit-/, "exit ", why); sub(/:/, ": ", why)
   if (k == 0) { printf "%-15s %-5s %s\n", name, runs, "not a run: " why; exit }
   for (i = 1; i <= k; ++i) { m1[i] = mean[i]; m2[i] = mx[i]; m3[i] = ratio[i] }
   e = ""
@@ -68,7 +70,7 @@ END {
     for (i = 1; i <= k; ++i) { c = cnt[kind, i] + 0; lo = c < lo ? c : lo; hi = c > hi ? c : hi }
     e = e sprintf("%s%s %s", e == "" ? "" : ", ", kind, lo == hi ? lo : lo "-" hi)
   }
-  printf "%-15s %-5s %7.3f / %7.3f (s%-2d) %7.3f / %7.3f      %5.2f / %5.2f        %s%s\n", name, runs,
+  printf "%-15s %-5s %6.3f / %6.3f s%-3d %6.3f / %6.3f   %5.2f / %5.2f   %s%s\n", name, runs,
     median(m1, k), wmean, worst, median(m2, k), wmax, median(m3, k), worst_ratio, e == "" ? "none" : e,
     bad ? "; " bad " not run: " why : ""
 }'
@@ -85,13 +87,14 @@ dataset() {  # scene seed -> the clean dataset's folder (simulated into FAULTS_D
 }
 
 # data run truth -> one result line: "status mean max events" (events: kind=count,... or -;
-# status: ok, or exit-N:first error line with spaces as _)
+# status: ok, or exit-N:the error line, its spaces as ~)
 estimate() {
   local data=$1 run=$2 truth=$3 rc=0
   "$galio" estimate "$data" --out "$run" --overwrite --no-map >"$run.log" 2>&1 || rc=$?
   if [ "$rc" -ne 0 ]; then
-    local why; why=$(grep -m1 -i "error\|invalid\|out of time order" "$run.log" | tr ' ' _ | cut -c1-160)
-    echo "exit-$rc:${why:-see_$run.log} nan nan -"
+    local why; why=$(grep -m1 -i "error" "$run.log" | sed -e 's/^galio: error: //' -e "s|$data/||g")
+    why="${why:-see $run.log}"
+    echo "exit-$rc:${why// /\~} nan nan -"
     return
   fi
   local err events
@@ -117,9 +120,9 @@ one_seed() {  # scene seed: the clean run and each fault's, results/SCENE-SEED-N
 
 table() {  # scene: per fault over the seeds, median and worst
   local scene=$1
-  echo "== $scene, seeds $first..$((first + count - 1)): SE(3)-aligned position error, GPS-aided estimate --no-map"
-  printf "%-15s %-5s %-22s %-22s %-18s %s\n" fault runs "mean [m] med / worst" \
-    "max [m] med / worst" "mean/clean med/worst" "events (range over seeds)"
+  echo "== $scene, seeds $first..$((first + count - 1)): SE(3)-aligned position error [m] of the GPS-aided estimate --no-map; worst: the seed of the largest ratio"
+  printf "%-15s %-5s %-20s %-15s   %-13s   %s\n" fault runs "mean med / worst" "max med / worst" \
+    "ratio to clean" "events (range over the seeds)"
   for name in clean "${FAULTS[@]%%|*}"; do
     for ((s = first; s < first + count; ++s)); do
       local r="$work/results/$scene-$s-$name" c="$work/results/$scene-$s-clean"
@@ -129,7 +132,9 @@ table() {  # scene: per fault over the seeds, median and worst
 }
 
 echo "bench-faults: $galio; datasets from ${bench:+$bench, else }$work/data; runs in $work" >&2
-for ((seed = first; seed < first + count; ++seed)); do
-  for scene in "${scenes[@]}"; do one_seed "$scene" "$seed"; done
-done
+if [ -z "${TABLE_ONLY:-}" ]; then
+  for ((seed = first; seed < first + count; ++seed)); do
+    for scene in "${scenes[@]}"; do one_seed "$scene" "$seed"; done
+  done
+fi
 for scene in "${scenes[@]}"; do table "$scene"; echo; done
