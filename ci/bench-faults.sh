@@ -3,9 +3,10 @@
 # (ci/inject-fault.py), run through the GPS-aided `galio estimate --no-map`, against the clean
 # run of the same seed. Per scene and fault, over the seeds: how many runs completed, the
 # SE(3)-aligned mean and max position error (`galio evaluate --align se3`) and its ratio to the
-# clean run's, as the median and the WORST seed (the largest mean-error ratio), and the events
-# the runs reported (RUN/events.csv, count by kind: the range over the seeds). A fault the
-# input checks refuse (index.csv out of order) is not a run: its exit status and message.
+# clean run's, as the median and the WORST over the seeds (each figure's largest, and the seed
+# of the largest mean), and the events the runs reported (RUN/events.csv, count by kind: the
+# range over the seeds). A fault the input checks refuse (index.csv out of order) is not a
+# run: its exit status and message.
 # Usage: ci/bench-faults.sh [FIRST_SEED] [COUNT] [SCENES...]
 #        (default: seeds 1..5, industrial harbor)
 # BENCH_DIR: where the clean datasets are looked for (BENCH_DIR/SCENE-SEED, e.g. /work/bench's
@@ -44,7 +45,8 @@ FAULTS=(
 )
 
 # One fault's line of the table, from "seed status mean max events c_status c_mean c_max c_events"
-# per seed (ok runs only in the figures; the worst seed is the largest mean-error ratio).
+# per seed (ok runs only in the figures): each figure's median and worst (largest) over the
+# seeds, and the seed of the worst mean.
 TABLE_AWK='
 function median(a, n,   i, j, t) {
   for (i = 2; i <= n; ++i) for (j = i; j > 1 && a[j - 1] > a[j]; --j) { t = a[j]; a[j] = a[j - 1]; a[j - 1] = t }
@@ -54,7 +56,9 @@ function median(a, n,   i, j, t) {
   ++n
   if ($2 != "ok") { ++bad; why = $2; next }
   ++k; mean[k] = $3; mx[k] = $4; ratio[k] = $6 == "ok" ? $3 / $7 : 0
-  if (k == 1 || ratio[k] > worst_ratio) { worst_ratio = ratio[k]; worst = $1; wmean = $3; wmax = $4 }
+  if (k == 1 || $3 > wmean) { wmean = $3; worst = $1 }
+  if (k == 1 || $4 > wmax) wmax = $4
+  if (k == 1 || ratio[k] > worst_ratio) worst_ratio = ratio[k]
   split($5 == "-" ? "" : $5, ev, ",")
   for (i in ev) { split(ev[i], kv, "="); cnt[kv[1], k] = kv[2]; kinds[kv[1]] = 1 }
 }
@@ -70,7 +74,7 @@ END {
     for (i = 1; i <= k; ++i) { c = cnt[kind, i] + 0; lo = c < lo ? c : lo; hi = c > hi ? c : hi }
     e = e sprintf("%s%s %s", e == "" ? "" : ", ", kind, lo == hi ? lo : lo "-" hi)
   }
-  printf "%-15s %-5s %6.3f / %6.3f s%-3d %6.3f / %6.3f   %5.2f / %5.2f   %s%s\n", name, runs,
+  printf "%-15s %-5s %7.3f / %7.3f s%-3d %8.3f / %8.3f   %5.2f / %5.2f   %s%s\n", name, runs,
     median(m1, k), wmean, worst, median(m2, k), wmax, median(m3, k), worst_ratio, e == "" ? "none" : e,
     bad ? "; " bad " not run: " why : ""
 }'
@@ -120,9 +124,11 @@ one_seed() {  # scene seed: the clean run and each fault's, results/SCENE-SEED-N
 
 table() {  # scene: per fault over the seeds, median and worst
   local scene=$1
-  echo "== $scene, seeds $first..$((first + count - 1)): SE(3)-aligned position error [m] of the GPS-aided estimate --no-map; worst: the seed of the largest ratio"
-  printf "%-15s %-5s %-20s %-15s   %-13s   %s\n" fault runs "mean med / worst" "max med / worst" \
-    "ratio to clean" "events (range over the seeds)"
+  echo "== $scene, seeds $first..$((first + count - 1)): GPS-aided estimate --no-map, SE(3)-aligned position error [m]"
+  echo "   median / worst over the seeds (sN: the seed of the worst mean); ratio: the mean over the clean run's"
+  printf "%-15s %-5s %-22s %-19s  %-21s %s\n" fault runs "mean: median / worst" \
+    "max: median / worst" "ratio: median / worst" \
+    "events (range over the seeds)"
   for name in clean "${FAULTS[@]%%|*}"; do
     for ((s = first; s < first + count; ++s)); do
       local r="$work/results/$scene-$s-$name" c="$work/results/$scene-$s-clean"
