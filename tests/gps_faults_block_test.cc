@@ -4,9 +4,10 @@
 // the event, and stays within a bound of the clean run that follows from the fault.
 //
 // The block route is 346 m; at its own speed it lasts 74 s, too short for a 40 s jump after the
-// alignment (at ~26 s) with fixes after it, so the drive is made at 12 km/h: 111 s, aligned at
-// ~34 s, the faults from 40 s. One drive and its clean run serve all the tests; each faulted
-// copy hard-links the clean files but the one it changes.
+// alignment (at ~26 s) with fixes after it, so the jump and the outage have the drive at
+// 12 km/h: 111 s, aligned at ~34 s, the faults from 40 s. The LiDAR gap and the garbage need
+// less: the first 40 s at the route's speed. Each fixture's drive and clean run serve its
+// tests; each faulted copy hard-links the clean files but the one it changes.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -161,19 +162,22 @@ double Se3MeanError(const fs::path& truth, const fs::path& estimate) {
       .position_error_m.mean;
 }
 
-class GpsFaultsBlock : public ::testing::Test {
+// kSlow: the whole route at 12 km/h (111 s: long enough for the 40 s jump and the 60 s outage
+// after the alignment), else its first 40 s at the route's own speed (aligned at ~26 s).
+template <bool kSlow>
+class BlockFaults : public ::testing::Test {
  protected:
-  static constexpr double kFaultStart = 40.0;  // [s] after the alignment (~34 s)
+  static constexpr double kFaultStart = 40.0;  // [s] after the alignment (~34 s at 12 km/h)
 
   static void SetUpTestSuite() {
-    root_ = new fs::path(fs::temp_directory_path() /
-                         ("galio_gps_faults_" + std::to_string(::getpid())));
+    root_ = new fs::path(fs::temp_directory_path() / ("galio_gps_faults_" + std::to_string(kSlow) +
+                                                      "_" + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
-    const Result sim = Galio(
-        "simulate --scene block --seed 6 --set vehicle.speed_kmh=12 --no-render --threads 1 "
-        "--out " +
-        (*root_ / "clean").string());
+    const Result sim =
+        Galio(std::string("simulate --scene block --seed 6 --no-render --threads 1 ") +
+              (kSlow ? "--set vehicle.speed_kmh=12" : "--duration 40") + " --out " +
+              (*root_ / "clean").string());
     ASSERT_EQ(sim.status, 0) << sim.output;
     const Result est = Galio("estimate " + (*root_ / "clean").string() + " --no-map --out " +
                              (*root_ / "clean_run").string());
@@ -227,7 +231,10 @@ class GpsFaultsBlock : public ::testing::Test {
 
   static fs::path* root_;
 };
-fs::path* GpsFaultsBlock::root_ = nullptr;
+template <bool kSlow>
+fs::path* BlockFaults<kSlow>::root_ = nullptr;
+using GpsFaultsBlock = BlockFaults<true>;        // the jump and the outage
+using GpsFaultsShortBlock = BlockFaults<false>;  // the LiDAR gap and the NMEA garbage
 
 TEST_F(GpsFaultsBlock, AFortySecondHundredMetreJumpIsRejectedThroughout) {
   const double t0 = kFaultStart, t1 = kFaultStart + 40;
@@ -311,7 +318,7 @@ TEST_F(GpsFaultsBlock, ASixtySecondOutageIsCarriedByTheOdometry) {
   EXPECT_LT(e_outage, bound);
 }
 
-TEST_F(GpsFaultsBlock, NmeaGarbageBetweenSentencesCostsNoFixAndIsReported) {
+TEST_F(GpsFaultsShortBlock, NmeaGarbageBetweenSentencesCostsNoFixAndIsReported) {
   std::mt19937 rng(5);
   std::uniform_int_distribution<int> length(1, 40), byte(0, 255);
   int line_no = 0;
@@ -344,8 +351,8 @@ TEST_F(GpsFaultsBlock, NmeaGarbageBetweenSentencesCostsNoFixAndIsReported) {
   EXPECT_EQ(ReadText(run / "trajectory.tum"), ReadText(CleanRun() / "trajectory.tum"));
 }
 
-TEST_F(GpsFaultsBlock, AThreeSecondLidarGapIsDeadReckonedByTheImu) {
-  const double t0 = 60.0, t1 = 63.0;
+TEST_F(GpsFaultsShortBlock, AThreeSecondLidarGapIsDeadReckonedByTheImu) {
+  const double t0 = 30.0, t1 = 33.0;
   const fs::path data = *root_ / "lidar_gap";
   LinkCopy(Clean(), data);
   std::vector<std::string> index;
