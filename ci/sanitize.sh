@@ -50,13 +50,14 @@ build_s=$(elapsed "$start")
 # the `slow` label (77 s in Release: each case over 5 s), the five whole-drive odometry tests
 # (20-50 s each), RunCli's two full `galio run`s (17-24 s) and LiveHil's three streamed drives
 # (7-22 s; they stream in real time, so the slower estimator falls behind the stream and the
-# test measures the sanitizer, not galio). The CLI tests' error paths and short simulations stay.
+# test measures the sanitizer, not galio), and GpsFaultsBlock's two cases on a 111 s drive
+# (three whole-drive runs each, 12-25 s). The CLI tests' error paths and short simulations stay.
 # Also left out: the tests that read a capture with PCL's VLPGrabber (the oracle, not
 # galio): LeakSanitizer reports 2.9 KB in 4 blocks allocated inside libpcap under PCL's reader
 # thread, while galio's own pcap reader and writer tests pass with leak checking on; a libpcap
 # suppression would also hide a missing pcap_close in galio, so they are excluded instead.
 if [ "$#" -eq 0 ]; then
-  set -- -LE slow -E '^(OdometryBlockTest\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|Vlp16PclOracle\.RevolutionsMatch|Vlp16SimulatePcap\.VlpGrabberReads|Rates/Vlp16PclOracleRate\.)'
+  set -- -LE slow -E '^(OdometryBlockTest\.|GpsFaultsBlock\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|Vlp16PclOracle\.RevolutionsMatch|Vlp16SimulatePcap\.VlpGrabberReads|Rates/Vlp16PclOracleRate\.)'
 fi
 
 start=$(date +%s.%N)
