@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -187,6 +188,48 @@ TEST_F(SlidingWindowTest, ReLevellingAfterEveryScanChangesOnlyTheFrame) {
   const Eigen::Vector3d g_plain = GravityFromTilt(kTilt, 1.0);
   EXPECT_LT((g_back - GravityFromTilt(plain.tilt.data(), 1.0)).norm(), 1e-5);
   EXPECT_LT((g_back - g_plain).norm(), DegToRad(0.05));
+}
+
+TEST_F(SlidingWindowTest, AMeasuredVelocitySetsALooselyKnownSpeedAndTurnsWithTheFrame) {
+  // A restarted window whose first state's velocity is known to 10 m/s only, and a second state
+  // 0.1 s later: one measured horizontal velocity of the second (sigma 0.05 m/s) decides it.
+  WindowConfig config;
+  config.lateral_velocity_sigma_mps = 0;
+  config.max_iterations = 50;  // from 5 m/s away: converged, not the per-scan budget
+  SlidingWindow window(config, drive_.noise);
+  SlidingWindow::RestartSigmas loose;
+  loose.velocity_mps = 10;
+  loose.gyro_bias = 1e-3;
+  loose.accel_bias = 0.1;
+  loose.tilt_deg = 0.5;
+  window.Restart(loose);
+  NavState state = drive_.Truth(1.0);
+  state.v_world = Eigen::Vector3d(1.0, 2.0, 0.3);
+  window.Add(state, std::nullopt, std::nullopt, Eigen::Matrix<double, 6, 6>::Zero());
+  NavState next = drive_.Truth(1.1);  // a window solves from two states on
+  next.v_world = state.v_world;
+  window.Add(
+      next,
+      PreintegrateBetween(drive_.imu, 1.0, 1.1, drive_.noise, state.gyro_bias, state.accel_bias),
+      std::nullopt, Eigen::Matrix<double, 6, 6>::Zero());
+  const Eigen::Vector2d measured(5.0, -1.0);
+  window.ObserveNewestVelocity(measured, 0.05);
+  ASSERT_TRUE(window.Optimize());
+  // Prior sigma 10 against 0.05: the estimate is the measurement to 2.5e-5 of the difference.
+  EXPECT_LT((window.newest().v_world.head<2>() - measured).norm(), 1e-3);
+  // A frame change (a re-levelling) turns the measurement with the state: the solve agrees.
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = ExpSO3(Eigen::Vector3d(0, 0, 0.5));
+  window.Transform(T, Eigen::Vector2d::Zero());
+  ASSERT_TRUE(window.Optimize());
+  const Eigen::Vector2d turned =
+      (T.linear() * Eigen::Vector3d(measured.x(), measured.y(), 0)).head<2>();
+  EXPECT_LT((window.newest().v_world.head<2>() - turned).norm(), 1e-3);
+  // A measurement without a sigma or with NaNs is ignored, not fused.
+  window.ObserveNewestVelocity(Eigen::Vector2d(std::nan(""), 0), 0.05);
+  window.ObserveNewestVelocity(Eigen::Vector2d(0, 0), 0);
+  ASSERT_TRUE(window.Optimize());
+  EXPECT_LT((window.newest().v_world.head<2>() - turned).norm(), 1e-3);
 }
 
 }  // namespace
