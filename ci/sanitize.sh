@@ -6,7 +6,9 @@
 # ci/lsan.supp and ci/ubsan.supp cover only system libraries built without sanitizers, each
 # entry with the reason; galio's own code is never suppressed.
 # Usage: bash ci/sanitize.sh [CTEST ARGS...]. Without arguments it runs CI's share (below);
-# `-R .` runs every test. ASAN_BUILD_DIR=DIR builds elsewhere; JOBS=N sets the parallelism.
+# SANITIZE_ALL=1 runs the whole suite (slow and whole-drive tests included: about an hour on 2
+# cores) but the VLPGrabber oracle tests (the libpcap leak below); `-R .` runs every test.
+# ASAN_BUILD_DIR=DIR builds elsewhere; JOBS=N sets the parallelism.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
@@ -55,12 +57,19 @@ build_s=$(elapsed "$start")
 # galio): LeakSanitizer reports 2.9 KB in 4 blocks allocated inside libpcap under PCL's reader
 # thread, while galio's own pcap reader and writer tests pass with leak checking on; a libpcap
 # suppression would also hide a missing pcap_close in galio, so they are excluded instead.
-if [ "$#" -eq 0 ]; then
-  set -- -LE slow -E '^(OdometryBlockTest\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|Vlp16PclOracle\.RevolutionsMatch|Vlp16SimulatePcap\.VlpGrabberReads|Rates/Vlp16PclOracleRate\.)'
+oracle='Vlp16PclOracle\.RevolutionsMatch|Vlp16SimulatePcap\.VlpGrabberReads|Rates/Vlp16PclOracleRate\.'
+# SANITIZE_ALL=1: everything else, once (not CI's default: it is the time of the whole suite
+# multiplied by the slowdown above; a whole drive takes up to 10 minutes there, hence the timeout).
+timeout=300
+if [ "$#" -eq 0 ] && [ "${SANITIZE_ALL:-0}" = 1 ]; then
+  set -- -E "^($oracle)"
+  timeout=1500
+elif [ "$#" -eq 0 ]; then
+  set -- -LE slow -E "^(OdometryBlockTest\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|$oracle)"
 fi
 
 start=$(date +%s.%N)
 status=0
-(cd "$build" && ctest --output-on-failure --timeout 300 -j "${JOBS:-$(nproc)}" "$@") || status=$?
+(cd "$build" && ctest --output-on-failure --timeout "$timeout" -j "${JOBS:-$(nproc)}" "$@") || status=$?
 echo "sanitize: build ${build_s} s, ctest $(elapsed "$start") s$([ "$status" -eq 0 ] || echo ", FAILED")"
 exit "$status"
