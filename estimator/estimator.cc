@@ -95,14 +95,12 @@ void Estimator::AddImu(const ImuSample& sample) {
   imu_.push_back(sample);
 }
 
-bool Estimator::ImuCovers(double t_end) const {
+bool Estimator::ImuCovers(double t_end, double max_step) const {
   if (imu_.empty() || imu_.front().t > state_.t || imu_.back().t < t_end) return false;
   // From the last sample at or before the state's time to the first at or after t_end.
   auto it = std::upper_bound(imu_.begin(), imu_.end(), state_.t,
                              [](double t, const ImuSample& s) { return t < s.t; });
   if (it != imu_.begin()) --it;
-  // Closer samples are no gap at all (imu.gap_s), whatever the bridging limit.
-  const double max_step = std::max(config_.gaps.imu_bridge_max_s, config_.imu.gap_s);
   for (; it + 1 != imu_.end() && it->t < t_end; ++it) {
     if ((it + 1)->t - it->t > max_step) return false;
   }
@@ -139,7 +137,9 @@ std::optional<ScanEstimate> Estimator::AddScan(const LidarScan& scan, const Scan
     return std::move(r.out);
   }
   r.fuse = config_.use_imu && !moving_start_.collecting();
-  if (r.fuse && !ImuCovers(scan.t_end)) {  // an IMU gap too long to bridge: the LiDAR alone
+  // Closer samples are no gap at all (imu.gap_s), whatever the bridging limit.
+  const double bridge_s = std::max(config_.gaps.imu_bridge_max_s, config_.imu.gap_s);
+  if (r.fuse && !ImuCovers(scan.t_end, bridge_s)) {  // a gap too long to bridge: the LiDAR alone
     r.fuse = false;
     imu_lost_ = true;
     gaps_.LidarOnly();
@@ -238,9 +238,18 @@ NavState Estimator::FollowLidar(Revolution* r) {
       (next.T_world_imu.translation() - state_.T_world_imu.translation()) / (t - state_.t);
   if (config_.use_imu && moving_start_.collecting()) {
     next.t = t;
-    if (moving_start_.Add(next, r->map_set)) {
-      next = FinishBootstrap();
+    // An IMU gap since the last revolution longer than the bootstrap bridges (moving_start.h).
+    const bool imu_gap =
+        !ImuCovers(t, std::max(config_.gaps.bootstrap_bridge_max_s, config_.imu.gap_s));
+    const bool done = moving_start_.Add(next, r->map_set, imu_gap);
+    if (imu_gap) gaps_.InBootstrap(state_.t, t, moving_start_.restarted());
+    if (done) {
+      Eigen::Isometry3d T_fix;
+      next = FinishBootstrap(&T_fix);
       r->map_rebuilt = true;
+      // The bootstrap's revolutions were reported in the unlevelled frame: they move too.
+      r->out.frame_change = T_fix;
+      r->out.relevelled_deg = RadToDeg(Eigen::AngleAxisd(T_fix.linear()).angle());
     }
   }
   return next;
@@ -322,8 +331,9 @@ bool Estimator::Initialize(const LidarScan& scan, const ScanFeatures& features, 
   return true;
 }
 
-NavState Estimator::FinishBootstrap() {
+NavState Estimator::FinishBootstrap(Eigen::Isometry3d* T_fix) {
   const MovingStart::Levelled levelled = moving_start_.Finish(imu_, config_.imu);
+  *T_fix = levelled.T_fix;
   // Re-seed the map with the levelled poses.
   map_.Clear();
   for (const MovingStart::Frame& f : levelled.frames) {

@@ -150,8 +150,8 @@ class Estimator {
   // Body motion over [scan.t_start, scan.t_end] and the predicted state at scan.t_end.
   // fuse: with the IMU (else constant velocity).
   ScanMotion PredictMotion(const LidarScan& scan, bool fuse, NavState* predicted) const;
-  // The IMU samples cover [state_.t, t_end] with no gap longer than gaps.imu_bridge_max_s.
-  bool ImuCovers(double t_end) const;
+  // The IMU samples cover [state_.t, t_end] with no step longer than max_step [s].
+  bool ImuCovers(double t_end, double max_step) const;
   // After a LiDAR-only stretch: the window starts over at the last (LiDAR) state.
   void RestartWindow();
   // Features in the IMU frame at scan.t_end: for registration, and the denser set for the map.
@@ -166,8 +166,8 @@ class Estimator {
   // window's gravity points down the frame's -z again (relevel.h).
   Eigen::Isometry3d ReLevel();
   // Moving start: gravity from the LiDAR-only revolutions and the IMU (moving_start.h), frame,
-  // map and window corrected; returns the levelled state.
-  NavState FinishBootstrap();
+  // map and window corrected; returns the levelled state and the frame's turn, T_fix.
+  NavState FinishBootstrap(Eigen::Isometry3d* T_fix);
 
   EstimatorConfig config_;
   Eigen::Isometry3d T_imu_lidar_;

@@ -162,5 +162,74 @@ TEST(SensorGapsBlock, GapsAreBridgedReportedAndCostLittle) {
   fs::remove_all(dir);
 }
 
+EvaluationResult Se3Errors(const fs::path& truth, const fs::path& estimate) {
+  EvaluationConfig ec;
+  ec.alignment = AlignmentMode::kSe3;
+  return EvaluateTrajectory(ReadTum(truth.string()), ReadTum(estimate.string()), ec);
+}
+
+TEST(SensorGapsBlock, AMovingStartRestartsItsBootstrapAfterAnImuGap) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("galio_bootstrap_gaps_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  SimulationRequest request;
+  request.scene = "block";
+  request.seed = 4;
+  request.duration_s = 15;
+  request.config.vehicle.static_start_s = 0;  // pulls away at t = 0: a moving start
+  request.render = false;
+  request.out_dir = (dir / "clean").string();
+  request.threads = 2;
+  RunSimulation(request, nullptr);
+  // The first revolution with a second of IMU behind it ends at 1.0 s; the bootstrap's gravity
+  // window then runs from 1.1 to 1.9 s. No IMU in (1.32, 1.77), 0.45 s (bridged after
+  // initialisation): the window restarts after it, from 1.8 to 2.6 s, where (2.30, 2.36) is
+  // short enough to bridge (gaps.bootstrap_bridge_max_s, 0.1 s).
+  fs::copy(dir / "clean", dir / "faulty", fs::copy_options::recursive);
+  std::vector<std::string> imu, lines = Lines(dir / "clean" / "imu.csv");
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const double t = i == 0 ? -1 : FirstNumber(lines[i]);
+    if (!((t > 1.32 && t < 1.77) || (t > 2.30 && t < 2.36))) imu.push_back(lines[i]);
+  }
+  WriteLines(dir / "faulty" / "imu.csv", imu);
+
+  for (const char* name : {"clean", "faulty"}) {
+    const test_cli::Result r =
+        test_cli::Galio("estimate " + (dir / name).string() + " --no-gps --no-map --out " +
+                        (dir / (std::string("run_") + name)).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  EXPECT_EQ(Lines(dir / "run_clean" / "events.csv"),
+            std::vector<std::string>{"t,kind,duration_s,action,detail"});
+  const std::vector<EventRow> events = ReadEvents(dir / "run_faulty" / "events.csv");
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, "imu_gap");
+  EXPECT_NEAR(events[0].t, 1.32, 0.01);
+  EXPECT_NEAR(events[0].duration, 0.45, 0.01);
+  EXPECT_EQ(events[0].action, "bootstrap_restarted");
+  EXPECT_EQ(events[1].kind, "imu_gap");
+  EXPECT_NEAR(events[1].t, 2.30, 0.01);
+  EXPECT_EQ(events[1].action, "bridged");
+
+  const fs::path truth = dir / "clean" / "ground_truth.tum";
+  const EvaluationResult clean = Se3Errors(truth, dir / "run_clean" / "trajectory.tum");
+  const EvaluationResult faulty = Se3Errors(truth, dir / "run_faulty" / "trajectory.tum");
+  std::printf(
+      "SE(3) error: clean mean %.4f m, max rotation %.3f deg; with the gaps %.4f m, "
+      "%.3f deg\n",
+      clean.position_error_m.mean, clean.rotation_error_deg.max, faulty.position_error_m.mean,
+      faulty.rotation_error_deg.max);
+  // The restart leaves 0.7 s more to the LiDAR alone at about 4 m/s: at LiDAR-only odometry's
+  // 1 % of the distance, 3 cm at most, moving the rest of the drive by no more after the
+  // alignment.
+  EXPECT_LT(faulty.position_error_m.mean, clean.position_error_m.mean + 0.03);
+  // The bootstrap's revolutions, reported in the frame before levelling, are turned with the
+  // map when it is levelled (frame_change): the initial attitude from a moving IMU's mean
+  // specific force was 6 deg off here.
+  EXPECT_LT(faulty.rotation_error_deg.max, 0.5);
+  EXPECT_LT(clean.rotation_error_deg.max, 0.5);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace galio

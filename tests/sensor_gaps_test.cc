@@ -147,6 +147,42 @@ TEST(SensorGapMonitor, ShortGapsAreBridgedLongOnesReportedWhenTheImuIsBack) {
   EXPECT_NEAR(events[1].duration_s, 4.0, 1e-9);
 }
 
+TEST(SensorGapMonitor, AGapInAMovingStartsBootstrapSaysWhatTheBootstrapDid) {
+  SensorGapMonitor gaps(SensorGapConfig(), 0.02, true);
+  // 0.3 s (1.32 to 1.62), over the revolutions ending at 1.4, 1.5 and 1.7: the second restarts
+  // the gravity window; reported once the gap is over, not before.
+  gaps.Imu(1.32, 1.62);
+  gaps.InBootstrap(1.3, 1.4, false);
+  EXPECT_TRUE(gaps.Take(false).empty());
+  gaps.InBootstrap(1.4, 1.5, true);
+  gaps.InBootstrap(1.5, 1.6, false);
+  EXPECT_TRUE(gaps.Take(false).empty());
+  gaps.InBootstrap(1.6, 1.7, false);
+  std::vector<RunEvent> events = gaps.Take(false);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, "imu_gap");
+  EXPECT_EQ(events[0].action, "bootstrap_restarted");
+  EXPECT_NEAR(events[0].t_s, 1.32, 1e-9);
+  EXPECT_NEAR(events[0].duration_s, 0.3, 1e-9);
+  EXPECT_NE(events[0].detail.find("gravity estimate starts again"), std::string::npos);
+  // A long one (LiDAR-only after initialisation) outside the gravity window: not reported as
+  // a LiDAR-only stretch of the window when the IMU is fused later, but as the bootstrap's.
+  gaps.Imu(2.05, 2.65);
+  for (double t = 2.1; t < 2.75; t += 0.1) gaps.InBootstrap(t - 0.1, t, false);
+  gaps.ImuFused(3.0, false);
+  events = gaps.Take(false);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].action, "lidar_only");
+  EXPECT_NE(events[0].detail.find("outside its gravity window"), std::string::npos);
+  // One the run ended inside is reported at the end.
+  gaps.Imu(4.0, 4.5);
+  gaps.InBootstrap(3.9, 4.1, true);
+  EXPECT_TRUE(gaps.Take(false).empty());
+  events = gaps.Take(true);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].action, "bootstrap_restarted");
+}
+
 TEST(EventsCsv, HeaderOnlyWhenNothingHappenedRowsInTimeOrderDetailQuoted) {
   EXPECT_EQ(EventsCsv({}), "t,kind,duration_s,action,detail\n");
   std::vector<RunEvent> events = {{12.5, 0.1, "imu_gap", "bridged", "between 12.5, 12.6"},

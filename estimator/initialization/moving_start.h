@@ -5,6 +5,13 @@
 //   v_j - v_i = g (t_j - t_i) + R_i dv_ij,
 // and the frame is turned about its origin (no change of yaw) so that g points down -z. Then
 // the IMU takes over (Estimator::FinishBootstrap re-seeds map and window in the new frame).
+//
+// An IMU gap inside the gravity window restarts the window after the gap rather than bridging
+// it: after initialisation a bridged gap only weakens one preintegration factor (its
+// covariance grows with the gap, so the LiDAR outweighs it), but here dv_ij enters one
+// unweighted equation and the interpolated readings' error goes straight into g, so into the
+// tilt of the whole frame (0.15 m/s of unseen velocity change over the 0.8 s window is a
+// degree). The revolutions before the gap stay in the map: the LiDAR saw them.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -33,14 +40,21 @@ class MovingStart {
   // Collects the first revolution's state and map features, and `revolutions` more after it.
   void Start(int revolutions, const NavState& state, const FeatureCloud& map_features);
   bool collecting() const { return left_ > 0; }
-  // One more LiDAR-only revolution; true when it was the last to collect.
-  bool Add(const NavState& state, const FeatureCloud& map_features);
+  // One more LiDAR-only revolution; true when it was the last to collect. imu_gap: the IMU has
+  // a gap (samples farther apart than imu.gap_s) between the revolution before and this one;
+  // inside the gravity window that restarts the window at the revolution before
+  // (restarted()), so `revolutions` more are collected from there.
+  bool Add(const NavState& state, const FeatureCloud& map_features, bool imu_gap = false);
+  bool restarted() const { return restarted_; }  // by the last Add
   // Gravity from the revolutions collected and the IMU over them; starts over.
   Levelled Finish(const std::vector<ImuSample>& imu, const ImuNoiseConfig& noise);
 
  private:
   std::vector<Frame> frames_;
-  int left_ = 0;  // revolutions still to collect
+  int revolutions_ = 0;  // as given to Start
+  size_t first_ = 0;     // the gravity window's first frame (a velocity's left neighbour)
+  int left_ = 0;         // revolutions still to collect
+  bool restarted_ = false;
 };
 
 }  // namespace galio

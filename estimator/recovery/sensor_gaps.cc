@@ -1,6 +1,7 @@
 #include "estimator/recovery/sensor_gaps.h"
 
 #include <cstdio>
+#include <limits>
 #include <utility>
 
 namespace galio {
@@ -70,7 +71,47 @@ void SensorGapMonitor::ImuFused(double t, bool restarted) {
   lidar_only_revolutions_ = 0;
 }
 
+void SensorGapMonitor::InBootstrap(double t_prev, double t, bool restarted) {
+  auto overlaps = [&](const RunEvent& e) {
+    return e.kind == "imu_gap" && e.t_s < t && e.t_s + e.duration_s > t_prev;
+  };
+  for (auto it = ready_.begin(); it != ready_.end();) {
+    if (overlaps(*it)) {
+      bootstrap_gaps_.push_back({std::move(*it)});
+      it = ready_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  if (long_gap_ && overlaps(*long_gap_)) {
+    bootstrap_gaps_.push_back({std::move(*long_gap_)});
+    long_gap_.reset();
+  }
+  // A gap over several revolutions may restart the window at a later one than it began in.
+  for (BootstrapGap& g : bootstrap_gaps_) g.restarted |= restarted && overlaps(g.event);
+  ReleaseBootstrapGaps(t);
+}
+
+void SensorGapMonitor::ReleaseBootstrapGaps(double t) {
+  for (auto it = bootstrap_gaps_.begin(); it != bootstrap_gaps_.end();) {
+    RunEvent& e = it->event;
+    if (e.t_s + e.duration_s > t) {
+      ++it;
+      continue;
+    }
+    e.action = it->restarted ? "bootstrap_restarted" : "lidar_only";
+    e.detail = Format("no IMU sample between t = %.4f and %.4f s", e.t_s, e.t_s + e.duration_s) +
+               (it->restarted ? "; inside the moving start's LiDAR-only bootstrap: its gravity "
+                                "estimate starts again after the gap, not across it"
+                              : "; inside the moving start's LiDAR-only bootstrap, outside "
+                                "its gravity window: nothing to bridge");
+    ready_.push_back(std::move(e));
+    it = bootstrap_gaps_.erase(it);
+  }
+}
+
 std::vector<RunEvent> SensorGapMonitor::Take(bool final) {
+  if (final) ReleaseBootstrapGaps(std::numeric_limits<double>::infinity());
   if (final && !long_gap_ && lidar_only_revolutions_ > 0 && last_imu_t_ && last_scan_end_ &&
       *last_scan_end_ > *last_imu_t_) {  // the IMU stopped for good
     RunEvent e;

@@ -2,7 +2,9 @@
 // (between revolutions), each a RunEvent (common/run_events.h) saying how long it lasted and
 // what the estimator did about it. A short IMU gap is bridged in the preintegration
 // (ImuNoiseConfig::gap_s); a long one is a LiDAR-only stretch, reported once the IMU is fused
-// again (the window restarted) or the run ends.
+// again (the window restarted) or the run ends. Inside a moving start's bootstrap neither
+// applies: the bootstrap is LiDAR-only anyway, and a gap in its gravity window restarts the
+// window (moving_start.h).
 #pragma once
 
 #include <optional>
@@ -19,6 +21,11 @@ struct SensorGapConfig {
   // none is bridged. Over half a second, interpolated readings under the gap noise still
   // predict to a few cm (a position sigma of 18 cm).
   double imu_bridge_max_s = 0.5;
+  // Inside a moving start's gravity window IMU gaps up to this are bridged the same way, and
+  // longer ones restart the window after them (moving_start.h: there the interpolation's
+  // error goes into the frame's tilt unweighted, about d^3 / 12 times the change of roll rate
+  // or acceleration, so 0.1 s costs under 0.01 deg and 0.45 s a tenth of a degree) [s].
+  double bootstrap_bridge_max_s = 0.1;
   double lidar_gap_s = 0.25;  // revolutions missing for longer are a lidar_gap event [s]
   double gps_outage_s = 3.0;  // no fix for longer (GPS on) is a gps_outage event [s] (pipeline)
 
@@ -26,6 +33,9 @@ struct SensorGapConfig {
   void VisitParams(V& v) {
     v.Double("imu_bridge_max_s", &imu_bridge_max_s, "s", 0, 1e6,
              "IMU gaps up to this are bridged; longer ones are a LiDAR-only stretch");
+    v.Double("bootstrap_bridge_max_s", &bootstrap_bridge_max_s, "s", 0, 1e6,
+             "IMU gaps up to this in a moving start's gravity window are bridged; longer ones "
+             "restart the window after them");
     v.Double("lidar_gap_s", &lidar_gap_s, "s", 0, 1e6,
              "revolutions missing for longer are reported as a lidar_gap event");
     v.Double("gps_outage_s", &gps_outage_s, "s", 0, 1e6,
@@ -47,16 +57,28 @@ class SensorGapMonitor {
   void LidarOnly() { ++lidar_only_revolutions_; }
   // The IMU is fused again at revolution time t (the window restarted when `restarted`).
   void ImuFused(double t, bool restarted);
+  // A moving start's LiDAR-only bootstrap revolution ending at t met an IMU gap after t_prev;
+  // `restarted`: its gravity window restarted after it (moving_start.h). The gap's event says
+  // so (action bootstrap_restarted, else lidar_only) once the gap is over.
+  void InBootstrap(double t_prev, double t, bool restarted);
   // The events found so far, handed over once; `final`: the run ended, a long IMU gap still
   // open is reported as it stands (also one the IMU never came back from).
   std::vector<RunEvent> Take(bool final);
 
  private:
+  // The bootstrap's gaps over by time t, into ready_ with what was done.
+  void ReleaseBootstrapGaps(double t);
+
   SensorGapConfig config_;
   double imu_gap_s_;
   bool use_imu_;
   std::vector<RunEvent> ready_;
   std::optional<RunEvent> long_gap_;  // reported when the IMU is fused again
+  struct BootstrapGap {
+    RunEvent event;
+    bool restarted = false;  // the bootstrap's gravity window restarted after it
+  };
+  std::vector<BootstrapGap> bootstrap_gaps_;  // met by the bootstrap, reported once over
   int lidar_only_revolutions_ = 0;
   std::optional<double> last_scan_end_;
   std::optional<double> last_imu_t_;  // the newest sample's time
