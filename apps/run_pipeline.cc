@@ -151,6 +151,16 @@ RunPipeline::~RunPipeline() {
 
 void RunPipeline::AddFix(const GnssFix& fix) {
   if (!options_.use_gps || fix.mode < 2) return;
+  if (const char* field = NonFiniteField(fix)) {  // before it can become the ENU origin
+    RunEvent e;
+    e.t_s = std::isfinite(fix.t) ? fix.t : last_ ? last_->t : 0.0;
+    e.kind = "gps_invalid";
+    e.action = "rejected";
+    e.detail = std::string("a fix whose ") + field + " is not a number" +
+               (std::isfinite(fix.t) ? "" : " (time unknown: the last revolution's)");
+    events_.Add(std::move(e));
+    return;
+  }
   if (!enu_) {
     origin_ = DatasetOrigin{fix.latitude, fix.longitude, fix.altitude_msl + fix.geoid_separation};
     enu_.emplace(origin_->latitude, origin_->longitude, origin_->altitude);

@@ -1,13 +1,17 @@
 // GPS that lies for long, on a synthetic drive: a 100 m jump held for 40 s or 120 s and a
 // multipath bias ramping to 30 m are rejected throughout (the stretch a "gps_wrong" event),
 // while fixes that disagree because the odometry did drift (dead reckoning through a tunnel
-// with failed registrations) are still taken and re-converge the graph.
+// with failed registrations) are still taken and re-converge the graph. A fix that is not a
+// number never reaches the gate (NaN compares false: it would pass).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <random>
 
+#include "common/local_enu.h"
+#include "estimator/gnss/gps_measurement.h"
 #include "estimator/gnss/gps_pose_graph.h"
 
 namespace galio {
@@ -52,6 +56,8 @@ struct DriveSpec {
   };
   std::function<Quality(double)> quality = [](double) { return Quality::kTracking; };
   std::function<bool(double)> fix_available = [](double) { return true; };
+  // Added to the fixes' east sigma at t (a fault of the receiver's report); zero: none.
+  std::function<double(double)> fix_sigma_fault = [](double) { return 0.0; };
 };
 
 struct DriveResult {
@@ -60,6 +66,8 @@ struct DriveResult {
   std::vector<double> error_m;  // per pose, horizontal, after Finish()
   std::vector<double> t;
   int judged_wrong_fixes = 0;  // fixes after which the graph held the GPS wrong
+  int invalid = 0;             // fixes rejected as not finite
+  int failed_solves = 0;
 };
 
 DriveResult RunDrive(const DriveSpec& spec) {
@@ -87,7 +95,7 @@ DriveResult RunDrive(const DriveSpec& spec) {
     m.t = t;
     m.p_enu = TruthAt(t) * lever + Eigen::Vector3d(noise(rng), noise(rng), 3 * noise(rng)) +
               spec.fix_fault(t);
-    m.sigma_m << 1.5, 1.5, 4.5;
+    m.sigma_m << 1.5 + spec.fix_sigma_fault(t), 1.5, 4.5;
     // Doppler: the truth's velocity (a multipath bias moves the position, not the Doppler).
     const Eigen::Vector3d v =
         (TruthAt(t + 0.05).translation() - TruthAt(t - 0.05).translation()) / 0.1;
@@ -100,6 +108,8 @@ DriveResult RunDrive(const DriveSpec& spec) {
   graph.Finish();
   r.fixes = graph.fixes();
   r.events = graph.Events();
+  r.invalid = graph.invalid();
+  r.failed_solves = graph.failed_solves();
   for (const StampedPose& p : graph.Poses()) {
     r.t.push_back(p.t);
     r.error_m.push_back(
@@ -236,6 +246,66 @@ TEST(GpsLongFault, WithoutTheFixesVelocitiesOverTheWindowTheOdometryAloneDoesNot
   const DriveResult r = RunDrive(Tunnel(Quality::kTracking));
   EXPECT_TRUE(r.events.empty());
   EXPECT_LT(MeanError(r, 130), 1.5);
+}
+
+TEST(GpsLongFault, AFixThatIsNotANumberIsRejectedNotGated) {
+  // One fix with a NaN east at 80 s, one with an infinite north at 100 s, one with a NaN
+  // sigma at 120 s: chi2 > gate_chi2 is false for a NaN, so the gate alone would take them
+  // and the solve would turn every pose into NaN.
+  DriveSpec clean;
+  clean.duration_s = 150;
+  DriveSpec bad = clean;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  bad.fix_fault = [&](double t) -> Eigen::Vector3d {
+    if (std::abs(t - 80) < 1e-6) return Eigen::Vector3d(nan, 0, 0);
+    if (std::abs(t - 100) < 1e-6) return Eigen::Vector3d(0, inf, 0);
+    return Eigen::Vector3d::Zero();
+  };
+  bad.fix_sigma_fault = [&](double t) { return std::abs(t - 120) < 1e-6 ? nan : 0.0; };
+  const DriveResult ok = RunDrive(clean), r = RunDrive(bad);
+  EXPECT_EQ(r.invalid, 3);
+  EXPECT_EQ(r.fixes.size() + 3, ok.fixes.size());  // never stored
+  EXPECT_EQ(r.failed_solves, 0);
+  for (double e : r.error_m) ASSERT_TRUE(std::isfinite(e));
+  EXPECT_TRUE(r.events.empty());
+  // Three fixes of 150 fewer: the same trajectory to a few centimetres.
+  EXPECT_LT(MeanError(r), MeanError(ok) + 0.05);
+}
+
+TEST(GpsMeasurement, AFixWhosePositionIsNotANumberGivesNoMeasurement) {
+  const LocalEnu enu(53.5, 10.0, 40.0);
+  GnssFix fix;
+  fix.t = 10;
+  fix.latitude = 53.5001;
+  fix.longitude = 10.0001;
+  fix.altitude_msl = 5;
+  fix.geoid_separation = 35;
+  fix.quality = 1;
+  fix.satellites = 9;
+  fix.hdop = 0.9;
+  ASSERT_TRUE(ToMeasurement(fix, enu, GpsNoiseConfig()));
+  EXPECT_EQ(NonFiniteField(fix), nullptr);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // An infinite altitude is a NaN east and north once the ECEF offset is rotated into ENU:
+  // before, only latitude and longitude were checked.
+  GnssFix high = fix;
+  high.altitude_msl = inf;
+  EXPECT_FALSE(enu.ToEnu(high.latitude, high.longitude, inf).head<2>().allFinite());
+  EXPECT_STREQ(NonFiniteField(high), "altitude_msl");
+  EXPECT_FALSE(ToMeasurement(high, enu, GpsNoiseConfig()));
+  GnssFix undulation = fix;
+  undulation.geoid_separation = nan;
+  EXPECT_STREQ(NonFiniteField(undulation), "geoid_separation");
+  EXPECT_FALSE(ToMeasurement(undulation, enu, GpsNoiseConfig()));
+  GnssFix timeless = fix;
+  timeless.t = nan;
+  EXPECT_STREQ(NonFiniteField(timeless), "t");
+  EXPECT_FALSE(ToMeasurement(timeless, enu, GpsNoiseConfig()));
+  GnssFix nowhere = fix;
+  nowhere.latitude = nan;
+  EXPECT_STREQ(NonFiniteField(nowhere), "latitude");
 }
 
 }  // namespace

@@ -72,8 +72,8 @@ NavState Revolution(const Se3Spline& s, double t) {
 
 // The angle between the levelled frame's z and the truth's [deg]: what levelling left.
 double TiltLeftDeg(const MovingStart::Levelled& l, const Se3Spline& s) {
-  const Eigen::Matrix3d R = l.state.T_world_imu.rotation() *
-                            s.Evaluate(l.state.t).T_world_body.rotation().transpose();
+  const Eigen::Matrix3d R =
+      l.state.T_world_imu.rotation() * s.Evaluate(l.state.t).T_world_body.rotation().transpose();
   return RadToDeg(std::acos(std::clamp((R * Eigen::Vector3d::UnitZ()).z(), -1.0, 1.0)));
 }
 
@@ -138,7 +138,8 @@ TEST(MovingStart, AnImuGapInItsGravityWindowRestartsTheWindowAfterIt) {
   // Integrated across the interpolated readings instead, the unseen change of acceleration
   // goes into gravity.
   int bridged_revolutions = 0, no_restarts = 0;
-  const MovingStart::Levelled bridged = WithGap(1.32, 1.77, false, &bridged_revolutions, &no_restarts);
+  const MovingStart::Levelled bridged =
+      WithGap(1.32, 1.77, false, &bridged_revolutions, &no_restarts);
   const double bridged_deg = TiltLeftDeg(bridged, s);
   std::printf("tilt left: restarted %.3f deg, bridged %.3f deg\n", restarted_deg, bridged_deg);
   EXPECT_EQ(no_restarts, 0);

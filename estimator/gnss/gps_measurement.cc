@@ -7,10 +7,19 @@
 
 namespace galio {
 
+const char* NonFiniteField(const GnssFix& fix) {
+  if (!std::isfinite(fix.t)) return "t";
+  if (!std::isfinite(fix.latitude)) return "latitude";
+  if (!std::isfinite(fix.longitude)) return "longitude";
+  if (!std::isfinite(fix.altitude_msl)) return "altitude_msl";
+  if (!std::isfinite(fix.geoid_separation)) return "geoid_separation";
+  return nullptr;
+}
+
 std::optional<GpsMeasurement> ToMeasurement(const GnssFix& fix, const LocalEnu& enu,
                                             const GpsNoiseConfig& config) {
   if (fix.quality <= 0 || fix.satellites < config.min_satellites || !(fix.hdop > 0) ||
-      fix.hdop > config.max_hdop || !std::isfinite(fix.latitude) || !std::isfinite(fix.longitude)) {
+      fix.hdop > config.max_hdop || NonFiniteField(fix)) {
     return std::nullopt;
   }
   GpsMeasurement m;

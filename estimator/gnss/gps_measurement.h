@@ -45,7 +45,13 @@ struct GpsMeasurement {
   double v_sigma_mps = 0;
 };
 
-// nullopt for fixes without a position or below the quality thresholds.
+// The first of the fields a position is made of (time, latitude, longitude, altitude, geoid
+// separation) that is not a finite number, nullptr when all are. A NaN compares false, so
+// such a fix would pass every threshold and the gate; an infinite altitude is a NaN east and
+// north after the ECEF rotation.
+const char* NonFiniteField(const GnssFix& fix);
+
+// nullopt for fixes without a position (NonFiniteField) or below the quality thresholds.
 std::optional<GpsMeasurement> ToMeasurement(const GnssFix& fix, const LocalEnu& enu,
                                             const GpsNoiseConfig& config);
 

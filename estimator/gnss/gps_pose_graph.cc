@@ -143,7 +143,25 @@ GpsPoseGraph::Attachment GpsPoseGraph::Attach(double t) const {
   return a;
 }
 
+namespace {
+
+// Every number of the measurement is finite and its sigmas positive. NaN compares false: a NaN
+// position would pass the gate (chi2 > gate_chi2 is false) and turn the solve into NaNs.
+bool Usable(const GpsMeasurement& m) {
+  const bool velocity_ok =
+      !m.v_enu || (m.v_enu->allFinite() && std::isfinite(m.v_sigma_mps) && m.v_sigma_mps > 0);
+  return std::isfinite(m.t) && m.p_enu.allFinite() && m.sigma_m.allFinite() &&
+         (m.sigma_m.array() > 0).all() && velocity_ok;
+}
+
+}  // namespace
+
 FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
+  if (!Usable(fix)) {  // not stored: nothing of it may reach the gate or the solve
+    ++invalid_;
+    ++rejected_;
+    return FixVerdict::kRejected;
+  }
   if (nodes_.empty() || fix.t > nodes_.back()->t + 1e-9) {
     throw std::invalid_argument("GpsPoseGraph: a fix after the last odometry pose");
   }

@@ -169,6 +169,8 @@ class GpsPoseGraph {
                                 StepQuality quality = StepQuality::kTracking,
                                 const std::vector<Eigen::Vector3d>& degenerate_body = {});
   // A fix with t at or before the last AddOdometry() time (later ones: std::invalid_argument).
+  // One with a number that is not finite or a sigma not positive is rejected without entering
+  // the graph or fixes() (counted in invalid() and rejected()).
   FixVerdict AddFix(const GpsMeasurement& fix);
   // Without use_height: the ENU height of the first IMU pose, e.g. the origin's height plus
   // the IMU's height above the road at the start [m].
@@ -198,6 +200,7 @@ class GpsPoseGraph {
   int recovered() const { return gate_.recovered(); }
   // Optimisations whose solution Ceres could not use; the poses kept their previous values.
   int failed_solves() const { return failed_solves_; }
+  int invalid() const { return invalid_; }  // fixes rejected as not finite (AddFix)
   // Whether the fixes are judged wrong now: a long run of them contradicts an odometry that
   // is not in doubt.
   bool gps_judged_wrong() const { return wrong_.has_value(); }
@@ -275,6 +278,7 @@ class GpsPoseGraph {
   std::optional<WrongStretch> wrong_;
   std::vector<RunEvent> events_;
   int failed_solves_ = 0;
+  int invalid_ = 0;
 };
 
 }  // namespace galio
