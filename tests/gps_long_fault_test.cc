@@ -58,6 +58,7 @@ struct DriveSpec {
   std::function<bool(double)> fix_available = [](double) { return true; };
   // Added to the fixes' east sigma at t (a fault of the receiver's report); zero: none.
   std::function<double(double)> fix_sigma_fault = [](double) { return 0.0; };
+  bool doppler = true;  // the fixes carry the receiver's velocity
 };
 
 struct DriveResult {
@@ -99,8 +100,11 @@ DriveResult RunDrive(const DriveSpec& spec) {
     // Doppler: the truth's velocity (a multipath bias moves the position, not the Doppler).
     const Eigen::Vector3d v =
         (TruthAt(t + 0.05).translation() - TruthAt(t - 0.05).translation()) / 0.1;
-    m.v_enu = v.head<2>() + Eigen::Vector2d(v_noise(rng), v_noise(rng));
-    m.v_sigma_mps = 0.1;
+    const Eigen::Vector2d v_measured = v.head<2>() + Eigen::Vector2d(v_noise(rng), v_noise(rng));
+    if (spec.doppler) {
+      m.v_enu = v_measured;
+      m.v_sigma_mps = 0.1;
+    }
     graph.AddFix(m);
     r.judged_wrong_fixes += graph.gps_judged_wrong() ? 1 : 0;
   }
@@ -148,25 +152,39 @@ void ExpectJumpRejectedThroughout(const DriveResult& r, double t0, double t1) {
               e.detail.c_str());
 }
 
-class GpsJump : public ::testing::TestWithParam<double> {};
-
-TEST_P(GpsJump, AHundredMetreJumpIsRejectedHoweverLongItLasts) {
-  const double t0 = 60, t1 = 60 + GetParam();
+void ExpectJumpRejected(double duration_s, bool doppler) {
+  const double t0 = 60, t1 = 60 + duration_s;
   DriveSpec clean;
   clean.duration_s = t1 + 20;
+  clean.doppler = doppler;
   DriveSpec jump = clean;
   jump.fix_fault = [&](double t) -> Eigen::Vector3d {
     return t >= t0 - 1e-9 && t < t1 - 1e-9 ? Eigen::Vector3d(100, 0, 0) : Eigen::Vector3d::Zero();
   };
   const DriveResult ok = RunDrive(clean), bad = RunDrive(jump);
   ExpectJumpRejectedThroughout(bad, t0, t1);
-  EXPECT_GT(bad.judged_wrong_fixes, GetParam() - 25);
+  EXPECT_GT(bad.judged_wrong_fixes, duration_s - 25);
   EXPECT_TRUE(ok.events.empty());
   const double e_ok = MeanError(ok), e_bad = MeanError(bad);
-  std::printf("mean horizontal error: clean %.3f m, %.0f s jump %.3f m\n", e_ok, GetParam(), e_bad);
+  std::printf("mean horizontal error: clean %.3f m, %.0f s jump %.3f m\n", e_ok, duration_s, e_bad);
   // The jump's fixes are not used: the odometry carries the drive through the stretch, placed
   // by the fixes around it (fewer of them: a little worse; taken, the jump would be metres).
   EXPECT_LT(e_bad, e_ok + 0.25);
+}
+
+class GpsJump : public ::testing::TestWithParam<double> {};
+
+TEST_P(GpsJump, AHundredMetreJumpIsRejectedHoweverLongItLasts) {
+  ExpectJumpRejected(GetParam(), true);
+}
+
+// A receiver without Doppler velocities: the fixes themselves, one a second, watched the
+// whole time since the last accepted one, so the jump happened between two of them while the
+// odometry tracked (its doubt a few centimetres): the odometry's consistency alone keeps it
+// out. Before, without velocities the odometry was no witness and the 20th rejection started
+// a recovery that took the jump in.
+TEST_P(GpsJump, WithoutDopplerTheOdometryAloneKeepsTheJumpOut) {
+  ExpectJumpRejected(GetParam(), false);
 }
 
 INSTANTIATE_TEST_SUITE_P(Durations, GpsJump, ::testing::Values(40.0, 120.0));
@@ -244,6 +262,16 @@ TEST(GpsLongFault, WithoutTheFixesVelocitiesOverTheWindowTheOdometryAloneDoesNot
   // saw it, so the odometry is the only witness against the fixes: they are believed (a
   // recovery, as an odometry drifting beyond its model needs) and re-converge the graph.
   const DriveResult r = RunDrive(Tunnel(Quality::kTracking));
+  EXPECT_TRUE(r.events.empty());
+  EXPECT_LT(MeanError(r, 130), 1.5);
+}
+
+TEST(GpsLongFault, WithoutDopplerAnOutageStillLeavesTheOdometryAloneNoWitness) {
+  // The same tunnel from a receiver without Doppler: no fix watched the 30 s in which the
+  // odometry drifted while claiming to track, so the fixes after it are still believed.
+  DriveSpec tunnel = Tunnel(Quality::kTracking);
+  tunnel.doppler = false;
+  const DriveResult r = RunDrive(tunnel);
   EXPECT_TRUE(r.events.empty());
   EXPECT_LT(MeanError(r, 130), 1.5);
 }

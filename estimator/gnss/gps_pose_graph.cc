@@ -183,12 +183,15 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   rec.chi2 = gate_.Chi2(fix, predicted, travelled_m_ - travelled_at_last_fix_m_);
   const double odometry_sigma = OdometrySigmaSinceTrusted();
   const double t_from = nodes_.back()->t - config_.horizon_s;
-  // Judged wrong only on two witnesses: the odometry, and the fixes' own velocities over most
-  // of the time since the last accepted fix (a jump or a multipath bias moves the positions,
-  // not the Doppler). On the odometry alone, which may drift beyond what it claims, a
-  // persistent disagreement is believed (doubt statistic 0: a recovery).
+  // Judged wrong only on two witnesses: the odometry, and fixes that watched most of the time
+  // since the last accepted one (WatchedPair): their velocities (a jump or a multipath bias
+  // moves the positions, not the Doppler), or from a receiver without Doppler fixes close
+  // enough together that the odometry between them is what its doubt says (the jump happened
+  // between two of them, not in an unwatched stretch). Where the fixes watched too little (an
+  // outage: a tunnel), the odometry alone, which may drift beyond what it claims there, is no
+  // witness: a persistent disagreement is believed (doubt statistic 0: a recovery).
   const double doubt_chi2 =
-      VelocityCoverageSinceTrusted() >= 0.5 ? gate_.DoubtChi2(fix, predicted, odometry_sigma) : 0.0;
+      WatchedSinceTrusted() >= 0.5 ? gate_.DoubtChi2(fix, predicted, odometry_sigma) : 0.0;
   const GpsFixGate::Decision decision = gate_.Decide(rec.chi2, doubt_chi2);
   TrackWrongFixes(decision, fix.t, (fix.p_enu - predicted).head<2>().norm(), odometry_sigma);
   if (decision == GpsFixGate::Decision::kRejected ||
@@ -318,10 +321,23 @@ double GpsPoseGraph::DisplacementSigma(size_t k) const {
                    config_.velocity_model_sigma_m * config_.velocity_model_sigma_m);
 }
 
-double GpsPoseGraph::VelocityCoverageSinceTrusted() const {
+bool GpsPoseGraph::WatchedPair(size_t k, bool k_joins) const {
+  if (HasVelocityPair(k, k_joins)) return true;
+  if (k == 0 || k >= fixes_.size()) return false;
+  const FixRecord& a = fixes_[k - 1];
+  const FixRecord& b = fixes_[k];
+  auto joined = [](FixVerdict v) {
+    return v == FixVerdict::kAccepted || v == FixVerdict::kRejected;
+  };
+  const double dt = b.measurement.t - a.measurement.t;
+  return !a.measurement.v_enu && !b.measurement.v_enu && joined(a.verdict) &&
+         (k_joins || joined(b.verdict)) && dt > 0 && dt <= config_.max_velocity_gap_s;
+}
+
+double GpsPoseGraph::WatchedSinceTrusted() const {
   double covered = 0;
   for (size_t k = last_accepted_fix_ + 1; k < fixes_.size(); ++k) {
-    if (HasVelocityPair(k, k + 1 == fixes_.size()))
+    if (WatchedPair(k, k + 1 == fixes_.size()))
       covered += fixes_[k].measurement.t - fixes_[k - 1].measurement.t;
   }
   const double span = fixes_.back().measurement.t - fixes_[last_accepted_fix_].measurement.t;

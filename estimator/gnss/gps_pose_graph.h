@@ -247,9 +247,13 @@ class GpsPoseGraph {
   // gate's floor plus what its steps may have drifted as the graph weighs them, tracking,
   // degenerate, failed or re-anchored (GpsFixGate::DoubtChi2).
   double OdometrySigmaSinceTrusted() const;
+  // Fixes k - 1 and k watched the stretch between them: their velocities (HasVelocityPair),
+  // or, where neither carries one (a receiver without Doppler), their being in the graph at
+  // most max_velocity_gap_s apart.
+  bool WatchedPair(size_t k, bool k_joins) const;
   // The fraction of the time since the last accepted fix, up to the newest, that consecutive
-  // fixes' velocities cover (HasVelocityPair) [-].
-  double VelocityCoverageSinceTrusted() const;
+  // fixes watched (WatchedPair) [-].
+  double WatchedSinceTrusted() const;
   // The gate's verdict on the newest fix: follows the stretch of fixes judged wrong.
   void TrackWrongFixes(GpsFixGate::Decision decision, double t, double offset_m, double sigma_m);
   Eigen::Isometry3d NodePose(size_t i) const;
