@@ -244,6 +244,7 @@ NavState Estimator::FollowLidar(Revolution* r) {
     const bool done = moving_start_.Add(next, r->map_set, imu_gap);
     if (imu_gap) gaps_.InBootstrap(state_.t, t, moving_start_.restarted());
     if (done) {
+      gaps_.BootstrapEnded(t);
       Eigen::Isometry3d T_fix;
       next = FinishBootstrap(&T_fix);
       r->map_rebuilt = true;

@@ -174,6 +174,18 @@ TEST(SensorGapMonitor, AGapInAMovingStartsBootstrapSaysWhatTheBootstrapDid) {
   ASSERT_EQ(events.size(), 1u);
   EXPECT_EQ(events[0].action, "lidar_only");
   EXPECT_NE(events[0].detail.find("outside its gravity window"), std::string::npos);
+  // One that the bootstrap ends inside (after its last but one revolution, so no restart) and
+  // that goes on: the fused estimator's LiDAR-only stretch, reported when the IMU is back.
+  gaps.Imu(3.05, 3.9);
+  gaps.InBootstrap(3.0, 3.1, false);
+  gaps.BootstrapEnded(3.1);
+  for (int k = 0; k < 8; ++k) gaps.LidarOnly();
+  EXPECT_TRUE(gaps.Take(false).empty());
+  gaps.ImuFused(4.0, true);
+  events = gaps.Take(false);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].action, "lidar_only");
+  EXPECT_NE(events[0].detail.find("8 revolutions"), std::string::npos) << events[0].detail;
   // One the run ended inside is reported at the end.
   gaps.Imu(4.0, 4.5);
   gaps.InBootstrap(3.9, 4.1, true);

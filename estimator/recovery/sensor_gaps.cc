@@ -92,6 +92,19 @@ void SensorGapMonitor::InBootstrap(double t_prev, double t, bool restarted) {
   ReleaseBootstrapGaps(t);
 }
 
+void SensorGapMonitor::BootstrapEnded(double t) {
+  ReleaseBootstrapGaps(t);
+  for (BootstrapGap& g : bootstrap_gaps_) {  // still open: as Imu() made it
+    if (g.event.action == "lidar_only") {
+      if (long_gap_) ready_.push_back(std::move(*long_gap_));
+      long_gap_ = std::move(g.event);
+    } else {
+      ready_.push_back(std::move(g.event));
+    }
+  }
+  bootstrap_gaps_.clear();
+}
+
 void SensorGapMonitor::ReleaseBootstrapGaps(double t) {
   for (auto it = bootstrap_gaps_.begin(); it != bootstrap_gaps_.end();) {
     RunEvent& e = it->event;

@@ -61,6 +61,9 @@ class SensorGapMonitor {
   // `restarted`: its gravity window restarted after it (moving_start.h). The gap's event says
   // so (action bootstrap_restarted, else lidar_only) once the gap is over.
   void InBootstrap(double t_prev, double t, bool restarted);
+  // The bootstrap ended at revolution time t: a gap it met that lasts beyond t is the fused
+  // estimator's again (bridged, or a LiDAR-only stretch reported when the IMU is back).
+  void BootstrapEnded(double t);
   // The events found so far, handed over once; `final`: the run ended, a long IMU gap still
   // open is reported as it stands (also one the IMU never came back from).
   std::vector<RunEvent> Take(bool final);
