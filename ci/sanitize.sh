@@ -26,6 +26,9 @@ fi
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_init_order=1:detect_stack_use_after_return=0:check_initialization_order=1"
 export LSAN_OPTIONS="suppressions=$root/ci/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$root/ci/ubsan.supp"
+# Tests that wait on galio's own work stretch the wait by this (tests/live_hil_test.cc): after
+# SIGINT the live run's final whole-drive solve and outputs took 27.8 s here, 1-2 s in Release.
+export GALIO_TEST_TIME_SCALE=10
 
 flags="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 # ccache keys independent of where the clone is (CI clones afresh into another folder): paths

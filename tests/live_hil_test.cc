@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -37,6 +38,15 @@ namespace {
 namespace fs = std::filesystem;
 using test_cli::Galio;
 using test_cli::Result;
+
+// GALIO_TEST_TIME_SCALE (ci/sanitize.sh sets it) stretches the waits on galio's own work: the
+// sanitizer build runs it 4-22 times slower, and a wait sized for Release would time the
+// sanitizer, not galio. 1 when unset.
+double TimeScale() {
+  const char* v = std::getenv("GALIO_TEST_TIME_SCALE");
+  const double scale = v ? std::atof(v) : 1.0;
+  return scale >= 1 ? scale : 1.0;
+}
 
 // A galio process in the background, its stdout on a pipe (stderr to a file).
 class Background {
@@ -326,7 +336,7 @@ TEST_F(LiveHil, SigintEndsTheRunWithEveryOutputWritten) {
   }
   EXPECT_FALSE(fs::exists(live)) << "RUN must appear only when the run ends";
   run.Signal(SIGINT);
-  ASSERT_EQ(run.Wait(20.0), 0) << ReadText(dir_ / "live.err");
+  ASSERT_EQ(run.Wait(20.0 * TimeScale()), 0) << ReadText(dir_ / "live.err");
   for (const char* f :
        {"trajectory.tum", "trajectory_online.tum", "trajectory_odometry.tum", "timing.csv",
         "status.csv", "gps.csv", "origin.yaml", "map.pcd", "live.yaml"}) {
