@@ -6,8 +6,9 @@
 # ci/lsan.supp and ci/ubsan.supp cover only system libraries built without sanitizers, each
 # entry with the reason; galio's own code is never suppressed.
 # Usage: bash ci/sanitize.sh [CTEST ARGS...]. Without arguments it runs CI's share (below);
-# SANITIZE_ALL=1 runs the whole suite (slow and whole-drive tests included: about an hour on 2
-# cores) but the VLPGrabber oracle tests (the libpcap leak below); `-R .` runs every test.
+# SANITIZE_ALL=1 runs the whole suite (slow and whole-drive tests included: 45 minutes on 2
+# cores, 31 of them the 493 tests) but the VLPGrabber oracle tests (the libpcap leak below);
+# `-R .` runs every test.
 # ASAN_BUILD_DIR=DIR builds elsewhere; JOBS=N sets the parallelism.
 set -euo pipefail
 cd "$(dirname "$0")/.."
