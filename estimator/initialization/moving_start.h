@@ -6,8 +6,9 @@
 // and the frame is turned about its origin (no change of yaw) so that g points down -z. Then
 // the IMU takes over (Estimator::FinishBootstrap re-seeds map and window in the new frame).
 //
-// An IMU gap inside the gravity window restarts the window after the gap rather than bridging
-// it: after initialisation a bridged gap only weakens one preintegration factor (its
+// An IMU gap inside the gravity window longer than a short hiccup (the estimator decides:
+// gaps.bootstrap_bridge_max_s) restarts the window after the gap rather than bridging it:
+// after initialisation a bridged gap only weakens one preintegration factor (its
 // covariance grows with the gap, so the LiDAR outweighs it), but here dv_ij enters one
 // unweighted equation and the interpolated readings' error goes straight into g, so into the
 // tilt of the whole frame (0.15 m/s of unseen velocity change over the 0.8 s window is a
@@ -41,9 +42,9 @@ class MovingStart {
   void Start(int revolutions, const NavState& state, const FeatureCloud& map_features);
   bool collecting() const { return left_ > 0; }
   // One more LiDAR-only revolution; true when it was the last to collect. imu_gap: the IMU has
-  // a gap (samples farther apart than imu.gap_s) between the revolution before and this one;
-  // inside the gravity window that restarts the window at the revolution before
-  // (restarted()), so `revolutions` more are collected from there.
+  // a gap too long to bridge here between the revolution before and this one; inside the
+  // gravity window that restarts the window at the revolution before (restarted()), so
+  // `revolutions` more are collected from there.
   bool Add(const NavState& state, const FeatureCloud& map_features, bool imu_gap = false);
   bool restarted() const { return restarted_; }  // by the last Add
   // Gravity from the revolutions collected and the IMU over them; starts over.
