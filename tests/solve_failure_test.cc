@@ -1,8 +1,10 @@
-// Solves that Ceres cannot use: a registration or a fix with a NaN in it makes the first
-// evaluation non-finite, so the solver gives up (Summary::IsSolutionUsable false). The sliding
-// window, the GPS pose graph and the outage smoother must then keep what they had before the
-// solve and say that it failed; the same problems without the NaN solve, so each test also
-// shows that the failure comes from the NaN and not from the setup.
+// Solves that Ceres cannot use: a registration or a loop constraint with a NaN in it makes the
+// first evaluation non-finite, so the solver gives up (Summary::IsSolutionUsable false). (A
+// NaN fix no longer gets that far: the pose graph rejects it before the gate,
+// gps_long_fault_test.) The sliding window, the GPS pose graph and the outage smoother must
+// then keep what they had before the solve and say that it failed; the same problems without
+// the NaN solve, so each test also shows that the failure comes from the NaN and not from the
+// setup.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -97,7 +99,7 @@ TEST_F(SolveFailureTest, WindowKeepsItsStatesAndSaysSoWhenTheSolveFails) {
 
 TEST_F(SolveFailureTest, GpsPoseGraphKeepsItsPosesAndCountsTheFailedSolve) {
   for (const bool poisoned : {false, true}) {
-    SCOPED_TRACE(poisoned ? "NaN fix" : "valid fix");
+    SCOPED_TRACE(poisoned ? "NaN loop" : "valid fix");
     GpsPoseGraph graph(GpsFusionConfig(), Eigen::Vector3d::Zero());
     // 60 m of odometry at 10 Hz, a fix every second: enough to align.
     for (int k = 0; k <= 120; ++k) {
@@ -115,14 +117,21 @@ TEST_F(SolveFailureTest, GpsPoseGraphKeepsItsPosesAndCountsTheFailedSolve) {
     ASSERT_EQ(graph.failed_solves(), 0);
     const Trajectory before = graph.Poses();
 
-    GpsMeasurement fix;
-    fix.t = 12.0;
-    fix.p_enu = before.back().T_world_body.translation() + Eigen::Vector3d(1.0, 0, 0);
-    if (poisoned) fix.p_enu.x() = kNaN;
-    fix.sigma_m << 0.5, 0.5, 1.5;
-    graph.AddFix(fix);
+    if (poisoned) {
+      LoopConstraint loop;
+      loop.t_a = 1.0;
+      loop.t_b = 12.0;
+      loop.T_a_b.translation() << kNaN, 0, 0;
+      graph.AddLoop(loop);
+    } else {
+      GpsMeasurement fix;
+      fix.t = 12.0;
+      fix.p_enu = before.back().T_world_body.translation() + Eigen::Vector3d(1.0, 0, 0);
+      fix.sigma_m << 0.5, 0.5, 1.5;
+      graph.AddFix(fix);
+    }
     EXPECT_EQ(graph.Finish(), !poisoned);
-    EXPECT_EQ(graph.failed_solves(), poisoned ? 2 : 0);  // the fix's solve and the final one
+    EXPECT_EQ(graph.failed_solves(), poisoned ? 2 : 0);  // the loop's solve and the final one
     const Trajectory after = graph.Poses();
     ASSERT_EQ(after.size(), before.size());
     if (poisoned) {
