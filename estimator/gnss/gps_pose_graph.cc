@@ -190,8 +190,17 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   // between two of them, not in an unwatched stretch). Where the fixes watched too little (an
   // outage: a tunnel), the odometry alone, which may drift beyond what it claims there, is no
   // witness: a persistent disagreement is believed (doubt statistic 0: a recovery).
-  const double doubt_chi2 =
-      WatchedSinceTrusted() >= 0.5 ? gate_.DoubtChi2(fix, predicted, odometry_sigma) : 0.0;
+  // Without Doppler only a disagreement that began as a jump counts: its first fix, within
+  // max_velocity_gap_s of the last accepted one, far outside the gate. An odometry drifting
+  // beyond its model (a heading that turns a little every revolution) crosses the gate
+  // gradually instead, and must still be corrected by the fixes.
+  if (gate_.rejections_in_a_row() == 0) {
+    began_as_jump_ = rec.chi2 > kJumpChi2Factor * config_.gate_chi2 &&
+                     fix.t - fixes_[last_accepted_fix_].measurement.t <= config_.max_velocity_gap_s;
+  }
+  const double doubt_chi2 = WatchedSinceTrusted(began_as_jump_) >= 0.5
+                                ? gate_.DoubtChi2(fix, predicted, odometry_sigma)
+                                : 0.0;
   const GpsFixGate::Decision decision = gate_.Decide(rec.chi2, doubt_chi2);
   TrackWrongFixes(decision, fix.t, (fix.p_enu - predicted).head<2>().norm(), odometry_sigma);
   if (decision == GpsFixGate::Decision::kRejected ||
@@ -321,9 +330,9 @@ double GpsPoseGraph::DisplacementSigma(size_t k) const {
                    config_.velocity_model_sigma_m * config_.velocity_model_sigma_m);
 }
 
-bool GpsPoseGraph::WatchedPair(size_t k, bool k_joins) const {
+bool GpsPoseGraph::WatchedPair(size_t k, bool k_joins, bool without_velocity) const {
   if (HasVelocityPair(k, k_joins)) return true;
-  if (k == 0 || k >= fixes_.size()) return false;
+  if (!without_velocity || k == 0 || k >= fixes_.size()) return false;
   const FixRecord& a = fixes_[k - 1];
   const FixRecord& b = fixes_[k];
   auto joined = [](FixVerdict v) {
@@ -334,10 +343,10 @@ bool GpsPoseGraph::WatchedPair(size_t k, bool k_joins) const {
          (k_joins || joined(b.verdict)) && dt > 0 && dt <= config_.max_velocity_gap_s;
 }
 
-double GpsPoseGraph::WatchedSinceTrusted() const {
+double GpsPoseGraph::WatchedSinceTrusted(bool without_velocity) const {
   double covered = 0;
   for (size_t k = last_accepted_fix_ + 1; k < fixes_.size(); ++k) {
-    if (WatchedPair(k, k + 1 == fixes_.size()))
+    if (WatchedPair(k, k + 1 == fixes_.size(), without_velocity))
       covered += fixes_[k].measurement.t - fixes_[k - 1].measurement.t;
   }
   const double span = fixes_.back().measurement.t - fixes_[last_accepted_fix_].measurement.t;

@@ -248,12 +248,12 @@ class GpsPoseGraph {
   // degenerate, failed or re-anchored (GpsFixGate::DoubtChi2).
   double OdometrySigmaSinceTrusted() const;
   // Fixes k - 1 and k watched the stretch between them: their velocities (HasVelocityPair),
-  // or, where neither carries one (a receiver without Doppler), their being in the graph at
-  // most max_velocity_gap_s apart.
-  bool WatchedPair(size_t k, bool k_joins) const;
+  // or, with without_velocity and neither carrying one (a receiver without Doppler), their
+  // being in the graph at most max_velocity_gap_s apart.
+  bool WatchedPair(size_t k, bool k_joins, bool without_velocity) const;
   // The fraction of the time since the last accepted fix, up to the newest, that consecutive
   // fixes watched (WatchedPair) [-].
-  double WatchedSinceTrusted() const;
+  double WatchedSinceTrusted(bool without_velocity) const;
   // The gate's verdict on the newest fix: follows the stretch of fixes judged wrong.
   void TrackWrongFixes(GpsFixGate::Decision decision, double t, double offset_m, double sigma_m);
   Eigen::Isometry3d NodePose(size_t i) const;
@@ -279,6 +279,11 @@ class GpsPoseGraph {
     double odometry_sigma_m = 0;     // what the odometry was good to when judged [m]
   };
   double rejection_run_start_t_ = 0;
+  // The run of rejections began as a jump: its first fix's chi2 over kJumpChi2Factor times
+  // the gate's, within max_velocity_gap_s of the last accepted fix (a drift crosses the gate
+  // gradually). 10: an offset over 3 times the gate's radius.
+  static constexpr double kJumpChi2Factor = 10.0;
+  bool began_as_jump_ = false;
   std::optional<WrongStretch> wrong_;
   std::vector<RunEvent> events_;
   int failed_solves_ = 0;
