@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <string>
 #include <vector>
@@ -177,14 +178,26 @@ void PrintOursStage(const EstimateSummary& ours, double data_s) {
                "; events: " + EventCountsText(EventCounts(ours.events)));
 }
 
-// The LiDAR-inertial baseline: the full system's odometry before the GPS graph.
-void TakeLidarInertialFromOurs(const StagedDirectory& run, const EstimateSummary& ours) {
-  std::filesystem::create_directories(run.Path("lidar_inertial"));
-  std::filesystem::copy_file(run.Path("ours/trajectory_odometry.tum"),
-                             run.Path("lidar_inertial/trajectory.tum"));
+// The LiDAR-inertial baseline: the estimator without the GPS, into RUN/lidar_inertial. It is
+// a run of its own, since the full system feeds the fixes' velocities back into its odometry
+// (gps.velocity_aiding).
+EstimateSummary EstimateLidarInertial(const RunDataset& data, const LoadedRunParams& config,
+                                      const RunOptions& o, const StagedDirectory& run) {
+  EstimateOptions estimate;
+  estimate.dataset = data.dir;
+  estimate.sets = config.estimator_sets;
+  estimate.quiet = true;
+  estimate.duration_s = o.duration_s;
+  estimate.out_dir = run.Path("lidar_inertial");
+  estimate.no_gps = true;
+  estimate.write_map = false;
+  return RunEstimate(estimate);
+}
+
+void PrintLidarInertialStage(const EstimateSummary& li) {
   Stage(3, std::string(kLidarInertialName) +
-               Format(": %.0f poses, the full system's odometry before the GPS graph",
-                      ours.revolutions));
+               Format(": %.0f revolutions in %.1f s, the estimator without the GPS", li.revolutions,
+                      li.wall_s));
 }
 
 // The raw fixes over the span the estimators processed.
@@ -329,18 +342,18 @@ void Run(const RunOptions& o) {
   PrintDatasetStage(data, o);
   const DatasetReader dataset = ReadingInput([&] { return DatasetReader(data.dir); });
 
-  // 2, 3. The full system, then the LiDAR-inertial baseline. The GPS pose graph sits on top
-  // of the odometry and feeds nothing back into the estimator, so the estimator's own poses
-  // are, bit for bit, what it gives with the GPS off (run_cli_test checks this against
-  // `galio estimate --no-gps`): the baseline is taken from them instead of computed twice.
-  // Meanwhile the second core renders the scene for the figures and, for a dataset simulated
-  // here, the dataset's own pictures.
+  // 2, 3. The full system and, on the second core, the LiDAR-inertial baseline: a run of its
+  // own, since the full system feeds the fixes' velocities into its odometry (run_cli_test
+  // checks it is `galio estimate --no-gps`). Meanwhile the scene is rendered for the figures
+  // and, for a dataset simulated here, the dataset's own pictures.
   const std::string figure_scene = data.source == RunDataset::Source::kGiven ? data.scene : o.scene;
   SceneRender scene(figure_scene, data.seed, data.dir,
                     data.source == RunDataset::Source::kSimulated);
+  std::future<EstimateSummary> lidar_inertial =
+      std::async(std::launch::async, [&] { return EstimateLidarInertial(data, config, o, run); });
   const EstimateSummary ours = EstimateOurs(data, config, o, run);
   PrintOursStage(ours, data_s);
-  TakeLidarInertialFromOurs(run, ours);
+  PrintLidarInertialStage(lidar_inertial.get());
   const SceneView& scene_view = scene.Get();
   ThrowIfStopRequested();
 

@@ -6,7 +6,10 @@
 # ci/lsan.supp and ci/ubsan.supp cover only system libraries built without sanitizers, each
 # entry with the reason; galio's own code is never suppressed.
 # Usage: bash ci/sanitize.sh [CTEST ARGS...]. Without arguments it runs CI's share (below);
-# `-R .` runs every test. ASAN_BUILD_DIR=DIR builds elsewhere; JOBS=N sets the parallelism.
+# SANITIZE_ALL=1 runs the whole suite (slow and whole-drive tests included: 45 minutes on 2
+# cores, 31 of them the 493 tests) but the VLPGrabber oracle tests (the libpcap leak below);
+# `-R .` runs every test.
+# ASAN_BUILD_DIR=DIR builds elsewhere; JOBS=N sets the parallelism.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root="$(pwd)"
@@ -24,6 +27,9 @@ fi
 export ASAN_OPTIONS="halt_on_error=1:abort_on_error=0:detect_leaks=1:strict_init_order=1:detect_stack_use_after_return=0:check_initialization_order=1"
 export LSAN_OPTIONS="suppressions=$root/ci/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$root/ci/ubsan.supp"
+# Tests that wait on galio's own work stretch the wait by this (tests/live_hil_test.cc): after
+# SIGINT the live run's final whole-drive solve and outputs took 27.8 s here, 1-2 s in Release.
+export GALIO_TEST_TIME_SCALE=10
 
 flags="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 # ccache keys independent of where the clone is (CI clones afresh into another folder): paths
@@ -56,12 +62,19 @@ build_s=$(elapsed "$start")
 # galio): LeakSanitizer reports 2.9 KB in 4 blocks allocated inside libpcap under PCL's reader
 # thread, while galio's own pcap reader and writer tests pass with leak checking on; a libpcap
 # suppression would also hide a missing pcap_close in galio, so they are excluded instead.
-if [ "$#" -eq 0 ]; then
-  set -- -LE slow -E '^(OdometryBlockTest\.|GpsFaultsBlock\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|Vlp16PclOracle\.RevolutionsMatch|Vlp16SimulatePcap\.VlpGrabberReads|Rates/Vlp16PclOracleRate\.)'
+oracle='Vlp16PclOracle\.RevolutionsMatch|Vlp16SimulatePcap\.VlpGrabberReads|Rates/Vlp16PclOracleRate\.'
+# SANITIZE_ALL=1: everything else, once (not CI's default: it is the time of the whole suite
+# multiplied by the slowdown above; a whole drive takes up to 10 minutes there, hence the timeout).
+timeout=300
+if [ "$#" -eq 0 ] && [ "${SANITIZE_ALL:-0}" = 1 ]; then
+  set -- -E "^($oracle)"
+  timeout=1500
+elif [ "$#" -eq 0 ]; then
+  set -- -LE slow -E "^(OdometryBlockTest\.|GpsFaultsBlock\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|$oracle)"
 fi
 
 start=$(date +%s.%N)
 status=0
-(cd "$build" && ctest --output-on-failure --timeout 300 -j "${JOBS:-$(nproc)}" "$@") || status=$?
+(cd "$build" && ctest --output-on-failure --timeout "$timeout" -j "${JOBS:-$(nproc)}" "$@") || status=$?
 echo "sanitize: build ${build_s} s, ctest $(elapsed "$start") s$([ "$status" -eq 0 ] || echo ", FAILED")"
 exit "$status"

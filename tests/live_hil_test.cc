@@ -18,6 +18,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -37,6 +38,15 @@ namespace {
 namespace fs = std::filesystem;
 using test_cli::Galio;
 using test_cli::Result;
+
+// GALIO_TEST_TIME_SCALE (ci/sanitize.sh sets it) stretches the waits on galio's own work: the
+// sanitizer build runs it 4-22 times slower, and a wait sized for Release would time the
+// sanitizer, not galio. 1 when unset.
+double TimeScale() {
+  const char* v = std::getenv("GALIO_TEST_TIME_SCALE");
+  const double scale = v ? std::atof(v) : 1.0;
+  return scale >= 1 ? scale : 1.0;
+}
 
 // A galio process in the background, its stdout on a pipe (stderr to a file).
 class Background {
@@ -326,7 +336,7 @@ TEST_F(LiveHil, SigintEndsTheRunWithEveryOutputWritten) {
   }
   EXPECT_FALSE(fs::exists(live)) << "RUN must appear only when the run ends";
   run.Signal(SIGINT);
-  ASSERT_EQ(run.Wait(20.0), 0) << ReadText(dir_ / "live.err");
+  ASSERT_EQ(run.Wait(20.0 * TimeScale()), 0) << ReadText(dir_ / "live.err");
   for (const char* f :
        {"trajectory.tum", "trajectory_online.tum", "trajectory_odometry.tum", "timing.csv",
         "status.csv", "gps.csv", "origin.yaml", "map.pcd", "live.yaml"}) {
@@ -343,7 +353,8 @@ TEST_F(LiveHil, SigintEndsTheRunWithEveryOutputWritten) {
 
 // The same streams from the dataset's files (lidar.pcap, imu.lpbus, gnss.nmea) through the live
 // path without a clock to estimate: the pcap's capture times and the IMU counter's zero are
-// exact, so only the wire format's rounding is left.
+// exact, so only the wire format's rounding is left. The fixes' velocities are not fed back
+// into the odometry here (gps.velocity_aiding): the estimate it is compared with has no GPS.
 TEST_F(LiveHil, RecordedStreamsThroughTheLivePath) {
   const fs::path ds = Simulate();
   const Result est =
@@ -357,7 +368,7 @@ TEST_F(LiveHil, RecordedStreamsThroughTheLivePath) {
   const fs::path live = dir_ / "live";
   const Result r = Galio("live --lidar " + (ds / "lidar.pcap").string() + " --imu " +
                          (ds / "imu.lpbus").string() + " --gnss " + (ds / "gnss.nmea").string() +
-                         set + " --out " + live.string());
+                         set + " --set gps.velocity_aiding=false --out " + live.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(
       YAML::LoadFile((live / "live.yaml").string())["ended"].as<std::string>().find("lidar.pcap"),

@@ -143,7 +143,25 @@ GpsPoseGraph::Attachment GpsPoseGraph::Attach(double t) const {
   return a;
 }
 
+namespace {
+
+// Every number of the measurement is finite and its sigmas positive. NaN compares false: a NaN
+// position would pass the gate (chi2 > gate_chi2 is false) and turn the solve into NaNs.
+bool Usable(const GpsMeasurement& m) {
+  const bool velocity_ok =
+      !m.v_enu || (m.v_enu->allFinite() && std::isfinite(m.v_sigma_mps) && m.v_sigma_mps > 0);
+  return std::isfinite(m.t) && m.p_enu.allFinite() && m.sigma_m.allFinite() &&
+         (m.sigma_m.array() > 0).all() && velocity_ok;
+}
+
+}  // namespace
+
 FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
+  if (!Usable(fix)) {  // not stored: nothing of it may reach the gate or the solve
+    ++invalid_;
+    ++rejected_;
+    return FixVerdict::kRejected;
+  }
   if (nodes_.empty() || fix.t > nodes_.back()->t + 1e-9) {
     throw std::invalid_argument("GpsPoseGraph: a fix after the last odometry pose");
   }
@@ -165,14 +183,25 @@ FixVerdict GpsPoseGraph::AddFix(const GpsMeasurement& fix) {
   rec.chi2 = gate_.Chi2(fix, predicted, travelled_m_ - travelled_at_last_fix_m_);
   const double odometry_sigma = OdometrySigmaSinceTrusted();
   const double t_from = nodes_.back()->t - config_.horizon_s;
-  // Judged wrong only on two witnesses: the odometry, and the fixes' own velocities over most
-  // of the time since the last accepted fix (a jump or a multipath bias moves the positions,
-  // not the Doppler). On the odometry alone, which may drift beyond what it claims, a
-  // persistent disagreement is believed (doubt statistic 0: a recovery).
-  // The second witness must also vouch for the odometry: a prediction that strays from the
-  // path the velocities integrate to is itself in doubt.
+  // Judged wrong only on two witnesses: the odometry, and fixes that watched most of the time
+  // since the last accepted one (WatchedPair): their velocities (a jump or a multipath bias
+  // moves the positions, not the Doppler), or from a receiver without Doppler fixes close
+  // enough together that the odometry between them is what its doubt says (the jump happened
+  // between two of them, not in an unwatched stretch). Where the fixes watched too little (an
+  // outage: a tunnel), the odometry alone, which may drift beyond what it claims there, is no
+  // witness: a persistent disagreement is believed (doubt statistic 0: a recovery).
+  // Without Doppler only a disagreement that began as a jump counts: its first fix, within
+  // max_velocity_gap_s of the last accepted one, far outside the gate. An odometry drifting
+  // beyond its model (a heading that turns a little every revolution) crosses the gate
+  // gradually instead, and must still be corrected by the fixes.
+  if (gate_.rejections_in_a_row() == 0) {
+    began_as_jump_ = rec.chi2 > kJumpChi2Factor * config_.gate_chi2 &&
+                     fix.t - fixes_[last_accepted_fix_].measurement.t <= config_.max_velocity_gap_s;
+  }
+  // The Doppler must also vouch for the odometry: an odometry whose own path strays from the
+  // one the velocities integrate to is itself in doubt, however small the error it claims.
   const bool witnessed =
-      VelocityCoverageSinceTrusted() >= 0.5 && !DopplerContradictsOdometrySinceTrusted();
+      WatchedSinceTrusted(began_as_jump_) >= 0.5 && !DopplerContradictsOdometrySinceTrusted();
   const double doubt_chi2 = witnessed ? gate_.DoubtChi2(fix, predicted, odometry_sigma) : 0.0;
   const GpsFixGate::Decision decision = gate_.Decide(rec.chi2, doubt_chi2);
   TrackWrongFixes(decision, fix.t, (fix.p_enu - predicted).head<2>().norm(), odometry_sigma);
@@ -303,10 +332,23 @@ double GpsPoseGraph::DisplacementSigma(size_t k) const {
                    config_.velocity_model_sigma_m * config_.velocity_model_sigma_m);
 }
 
-double GpsPoseGraph::VelocityCoverageSinceTrusted() const {
+bool GpsPoseGraph::WatchedPair(size_t k, bool k_joins, bool without_velocity) const {
+  if (HasVelocityPair(k, k_joins)) return true;
+  if (!without_velocity || k == 0 || k >= fixes_.size()) return false;
+  const FixRecord& a = fixes_[k - 1];
+  const FixRecord& b = fixes_[k];
+  auto joined = [](FixVerdict v) {
+    return v == FixVerdict::kAccepted || v == FixVerdict::kRejected;
+  };
+  const double dt = b.measurement.t - a.measurement.t;
+  return !a.measurement.v_enu && !b.measurement.v_enu && joined(a.verdict) &&
+         (k_joins || joined(b.verdict)) && dt > 0 && dt <= config_.max_velocity_gap_s;
+}
+
+double GpsPoseGraph::WatchedSinceTrusted(bool without_velocity) const {
   double covered = 0;
   for (size_t k = last_accepted_fix_ + 1; k < fixes_.size(); ++k) {
-    if (HasVelocityPair(k, k + 1 == fixes_.size()))
+    if (WatchedPair(k, k + 1 == fixes_.size(), without_velocity))
       covered += fixes_[k].measurement.t - fixes_[k - 1].measurement.t;
   }
   const double span = fixes_.back().measurement.t - fixes_[last_accepted_fix_].measurement.t;

@@ -180,6 +180,8 @@ class GpsPoseGraph {
                                 StepQuality quality = StepQuality::kTracking,
                                 const std::vector<Eigen::Vector3d>& degenerate_body = {});
   // A fix with t at or before the last AddOdometry() time (later ones: std::invalid_argument).
+  // One with a number that is not finite or a sigma not positive is rejected without entering
+  // the graph or fixes() (counted in invalid() and rejected()).
   FixVerdict AddFix(const GpsMeasurement& fix);
   // Without use_height: the ENU height of the first IMU pose, e.g. the origin's height plus
   // the IMU's height above the road at the start [m].
@@ -212,6 +214,7 @@ class GpsPoseGraph {
   int recovered() const { return gate_.recovered(); }
   // Optimisations whose solution Ceres could not use; the poses kept their previous values.
   int failed_solves() const { return failed_solves_; }
+  int invalid() const { return invalid_; }  // fixes rejected as not finite (AddFix)
   // Whether the fixes are judged wrong now: a long run of them contradicts an odometry that
   // is not in doubt.
   bool gps_judged_wrong() const { return wrong_.has_value(); }
@@ -258,9 +261,13 @@ class GpsPoseGraph {
   // gate's floor plus what its steps may have drifted as the graph weighs them, tracking,
   // degenerate, failed or re-anchored (GpsFixGate::DoubtChi2).
   double OdometrySigmaSinceTrusted() const;
+  // Fixes k - 1 and k watched the stretch between them: their velocities (HasVelocityPair),
+  // or, with without_velocity and neither carrying one (a receiver without Doppler), their
+  // being in the graph at most max_velocity_gap_s apart.
+  bool WatchedPair(size_t k, bool k_joins, bool without_velocity) const;
   // The fraction of the time since the last accepted fix, up to the newest, that consecutive
-  // fixes' velocities cover (HasVelocityPair) [-].
-  double VelocityCoverageSinceTrusted() const;
+  // fixes watched (WatchedPair) [-].
+  double WatchedSinceTrusted(bool without_velocity) const;
   // Whether the odometry's antenna path since the last accepted fix contradicts the one the
   // fixes' velocities integrate to, at half the pairs of fixes or more (and at least
   // kMinContradictingPairs), each beyond kContradictionSigmas of its displacement sigma. The
@@ -294,9 +301,15 @@ class GpsPoseGraph {
     double odometry_sigma_m = 0;     // what the odometry was good to when judged [m]
   };
   double rejection_run_start_t_ = 0;
+  // The run of rejections began as a jump: its first fix's chi2 over kJumpChi2Factor times
+  // the gate's, within max_velocity_gap_s of the last accepted fix (a drift crosses the gate
+  // gradually). 10: an offset over 3 times the gate's radius.
+  static constexpr double kJumpChi2Factor = 10.0;
+  bool began_as_jump_ = false;
   std::optional<WrongStretch> wrong_;
   std::vector<RunEvent> events_;
   int failed_solves_ = 0;
+  int invalid_ = 0;
 };
 
 }  // namespace galio
