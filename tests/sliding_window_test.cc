@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <random>
 #include <vector>
@@ -80,11 +81,11 @@ struct Result {
 // again (as the estimator does), the turns accumulating in *T_total; later measurements arrive
 // in the turned frame, as registrations against the turned map do.
 Result RunWindow(const Drive& drive, const WindowConfig& config,
-                 Eigen::Isometry3d* T_total = nullptr) {
+                 Eigen::Isometry3d* T_total = nullptr, double sigma_p = 0.01) {
   SlidingWindow window(config, drive.noise);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
-  const double sigma_p = 0.01, sigma_r = DegToRad(0.05);
+  const double sigma_r = DegToRad(0.05);
   Eigen::Matrix<double, 6, 6> info = Eigen::Matrix<double, 6, 6>::Zero();
   info.diagonal() << Eigen::Vector3d::Constant(1 / (sigma_p * sigma_p)),
       Eigen::Vector3d::Constant(1 / (sigma_r * sigma_r));
@@ -188,6 +189,22 @@ TEST_F(SlidingWindowTest, ReLevellingAfterEveryScanChangesOnlyTheFrame) {
   const Eigen::Vector3d g_plain = GravityFromTilt(kTilt, 1.0);
   EXPECT_LT((g_back - GravityFromTilt(plain.tilt.data(), 1.0)).norm(), 1e-5);
   EXPECT_LT((g_back - g_plain).norm(), DegToRad(0.05));
+}
+
+TEST_F(SlidingWindowTest, TiltWalksOnlyWhereTheRegistrationsLeaveADirectionOpen) {
+  // Registrations good to 1 cm in every direction: the map is held by structure and the tilt
+  // walks only across the first state, which has none. At 10 cm it walks across every state.
+  WindowConfig constant;
+  constant.lateral_velocity_sigma_mps = 0;
+  WindowConfig walking = constant;
+  walking.tilt_random_walk_deg = 0.05;
+  const Result a = RunWindow(drive_, constant);
+  const Result b = RunWindow(drive_, walking);
+  const Result c = RunWindow(drive_, constant, nullptr, 0.1);
+  const Result d = RunWindow(drive_, walking, nullptr, 0.1);
+  const double held = (a.tilt - b.tilt).norm(), open = (c.tilt - d.tilt).norm();
+  std::printf("tilt moved by the walk: %.2e rad held, %.2e rad open\n", held, open);
+  EXPECT_LT(held, 0.1 * open);
 }
 
 TEST_F(SlidingWindowTest, AMeasuredVelocitySetsALooselyKnownSpeedAndTurnsWithTheFrame) {

@@ -122,6 +122,15 @@ void SlidingWindow::ObserveNewestVelocity(const Eigen::Vector2d& v_world_xy, dou
   states_.back()->v_sigma_mps = sigma_mps;
 }
 
+bool SlidingWindow::FixedInEveryDirection(const State& s) const {
+  // The map bends where a registration leaves a direction open; where it fixes every one to
+  // tilt_walk_max_sigma_m the map around is held by structure the state did not lay alone.
+  if (!s.lidar_pose) return false;
+  const Eigen::Matrix<double, 6, 6> info = s.lidar_sqrt_info.transpose() * s.lidar_sqrt_info;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(info.topLeftCorner<3, 3>());
+  return eig.eigenvalues().minCoeff() >= std::pow(config_.tilt_walk_max_sigma_m, -2);
+}
+
 bool SlidingWindow::MarginalizeOldest() {
   State& drop = *states_[0];
   State& keep = *states_[1];
@@ -165,7 +174,7 @@ bool SlidingWindow::MarginalizeOldest() {
     return false;
   }
   prior_ = m.Marginalize(keep.pose, keep.speed_bias, tilt_);
-  if (config_.tilt_random_walk_deg > 0) {
+  if (config_.tilt_random_walk_deg > 0 && !FixedInEveryDirection(drop)) {
     const double sigma = DegToRad(config_.tilt_random_walk_deg);
     prior_->AddTiltNoise(sigma * sigma * (keep.t - drop.t));
   }

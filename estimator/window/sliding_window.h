@@ -49,6 +49,9 @@ struct WindowConfig {
   // itself laid, so the map bends and gravity's direction in it wanders (a tenth of a degree
   // per half minute on the open harbor), which a constant tilt cannot follow.
   double tilt_random_walk_deg = 0.0;
+  // ... only across states whose registration left a direction weaker than this [m]: the
+  // map bends where the LiDAR sees only the road, not where structure holds it.
+  double tilt_walk_max_sigma_m = 0.05;
   double repropagate_gyro_bias = 2e-3;   // re-integrate when the bias moved this far [rad/s]
   double repropagate_accel_bias = 0.05;  // [m/s^2]
 
@@ -84,6 +87,8 @@ struct WindowConfig {
            "centre of the rear axle in the IMU frame");
     v.Double("tilt_random_walk_deg", &tilt_random_walk_deg, "deg/sqrt(s)", 0, 10,
              "random walk of gravity's tilt in the map frame (0: constant)");
+    v.Double("tilt_walk_max_sigma_m", &tilt_walk_max_sigma_m, "m", 1e-4, 100,
+             "the tilt walks only across states whose registration is weaker than this");
     v.Double("repropagate_gyro_bias", &repropagate_gyro_bias, "rad/s", 0, 1,
              "gyro bias change that triggers re-integration");
     v.Double("repropagate_accel_bias", &repropagate_accel_bias, "m/s^2", 0, 10,
@@ -153,6 +158,8 @@ class SlidingWindow {
   void RepropagateImu();
   // Folds the oldest state into a prior on the next one; false leaves the prior unchanged.
   bool MarginalizeOldest();
+  // Whether the state's registration fixes every translation direction to tilt_walk_max_sigma_m.
+  bool FixedInEveryDirection(const State& s) const;
 
   WindowConfig config_;
   ImuNoiseConfig noise_;
