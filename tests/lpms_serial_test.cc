@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <mutex>
 #include <random>
@@ -179,7 +180,10 @@ TEST(LpmsSerial, ConfigureSendsTheCommandSequenceThenSamplesStream) {
   EXPECT_EQ(reg.stream_hz, 400);
 
   std::vector<ImuSample> samples;
-  for (int i = 0; i < 200 && samples.size() < 300; ++i) {
+  // Until the 300 arrive, or 20 s: the fake device's thread may be starved on a loaded
+  // machine (206 of 300 in 200 polls while two estimates ran on both cores).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (samples.size() < 300 && std::chrono::steady_clock::now() < deadline) {
     for (const ImuSample& s : source.Poll()) samples.push_back(s);
   }
   ASSERT_EQ(samples.size(), 300u) << source.Diagnosis();
