@@ -151,16 +151,21 @@ void PrintDatasetStage(const RunDataset& data, const RunOptions& o) {
   }
 }
 
-// The full system on the dataset, quietly, into RUN/ours.
-EstimateSummary EstimateOurs(const RunDataset& data, const LoadedRunParams& config,
-                             const RunOptions& o, const StagedDirectory& run) {
+// One estimate of `galio run`, quietly, into RUN/folder: the full system (RUN/ours), or the
+// LiDAR-inertial baseline without the GPS and the map (RUN/lidar_inertial). The baseline is a
+// run of its own, since the full system feeds the fixes' velocities back into its odometry
+// (gps.velocity_aiding).
+EstimateSummary EstimateInto(const char* folder, bool with_gps, const RunDataset& data,
+                             const LoadedRunParams& config, const RunOptions& o,
+                             const StagedDirectory& run) {
   EstimateOptions estimate;
   estimate.dataset = data.dir;
   estimate.sets = config.estimator_sets;
   estimate.quiet = true;
   estimate.duration_s = o.duration_s;
-  estimate.out_dir = run.Path("ours");
-  estimate.no_gps = false;
+  estimate.out_dir = run.Path(folder);
+  estimate.no_gps = !with_gps;
+  estimate.write_map = with_gps;
   return RunEstimate(estimate);
 }
 
@@ -176,22 +181,6 @@ void PrintOursStage(const EstimateSummary& ours, double data_s) {
                              ours.skipped_revolutions)
                     : "") +
                "; events: " + EventCountsText(EventCounts(ours.events)));
-}
-
-// The LiDAR-inertial baseline: the estimator without the GPS, into RUN/lidar_inertial. It is
-// a run of its own, since the full system feeds the fixes' velocities back into its odometry
-// (gps.velocity_aiding).
-EstimateSummary EstimateLidarInertial(const RunDataset& data, const LoadedRunParams& config,
-                                      const RunOptions& o, const StagedDirectory& run) {
-  EstimateOptions estimate;
-  estimate.dataset = data.dir;
-  estimate.sets = config.estimator_sets;
-  estimate.quiet = true;
-  estimate.duration_s = o.duration_s;
-  estimate.out_dir = run.Path("lidar_inertial");
-  estimate.no_gps = true;
-  estimate.write_map = false;
-  return RunEstimate(estimate);
 }
 
 void PrintLidarInertialStage(const EstimateSummary& li) {
@@ -349,9 +338,10 @@ void Run(const RunOptions& o) {
   const std::string figure_scene = data.source == RunDataset::Source::kGiven ? data.scene : o.scene;
   SceneRender scene(figure_scene, data.seed, data.dir,
                     data.source == RunDataset::Source::kSimulated);
-  std::future<EstimateSummary> lidar_inertial =
-      std::async(std::launch::async, [&] { return EstimateLidarInertial(data, config, o, run); });
-  const EstimateSummary ours = EstimateOurs(data, config, o, run);
+  std::future<EstimateSummary> lidar_inertial = std::async(std::launch::async, [&] {
+    return EstimateInto("lidar_inertial", false, data, config, o, run);
+  });
+  const EstimateSummary ours = EstimateInto("ours", true, data, config, o, run);
   PrintOursStage(ours, data_s);
   PrintLidarInertialStage(lidar_inertial.get());
   const SceneView& scene_view = scene.Get();
