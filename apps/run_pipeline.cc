@@ -90,6 +90,9 @@ const StatusColumn kStatusColumns[] = {
     // (the sliding window; the state is the IMU prediction), gps (the pose graph; its poses
     // stayed), smoother (an outage; the window's estimate stayed).
     {"solve", "%s", [](const Row& r) -> V { return r.solve.c_str(); }},
+    // Narrow standing objects' returns registered (narrow_objects.h); last, so the columns
+    // before keep their places.
+    {"poles", "%d", [](const Row& r) -> V { return r.e.poles; }},
 };
 
 std::string FormatValue(const char* format, const StatusValue& value) {

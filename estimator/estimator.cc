@@ -312,6 +312,7 @@ void Estimator::Report(Revolution* r) const {
     }
   }
   out.edges = static_cast<int>(r->registration_set.edges.size());
+  out.poles = static_cast<int>(r->registration_set.poles.size());
   out.surfaces = static_cast<int>(r->registration_set.surfaces.size());
   out.ground = static_cast<int>(r->registration_set.ground.size());
   for (int c : reg.correspondences) out.correspondences += c;
@@ -423,9 +424,12 @@ void Estimator::DeskewFeatures(const ScanFeatures& features, const ScanMotion& m
     }
   };
   convert(features.edges, &for_map->edges);
+  convert(features.poles, &for_registration->poles);
+  for_registration->edges = for_map->edges;
+  for_map->edges.insert(for_map->edges.end(), for_registration->poles.begin(),
+                        for_registration->poles.end());
   convert(features.surfaces_less_flat, &for_map->surfaces);
   convert(features.ground, &for_map->ground);
-  for_registration->edges = for_map->edges;
   if (config_.register_less_flat) {
     for_registration->surfaces = for_map->surfaces;
   } else {

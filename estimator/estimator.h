@@ -66,6 +66,7 @@ struct ScanEstimate {
   EstimatorStatus status = EstimatorStatus::kInitializing;
   bool static_start = false;                // initialised from a static IMU window
   int edges = 0, surfaces = 0, ground = 0;  // features used
+  int poles = 0;                            // narrow objects' returns used (as vertical lines)
   int correspondences = 0;
   int moving = 0;  // edges and surfaces dropped as on moving objects (free_space_image.h)
   // For a degenerate registration: the directions it could not fix the position along, unit

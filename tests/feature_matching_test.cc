@@ -133,6 +133,50 @@ TEST(CorrespondenceFinder, MatchesPlanesAndLinesAndRejectsWhatIsNeither) {
   EXPECT_FALSE(finder.MatchEdge({1.1, 0.9, 1.0}, T, map).has_value());
 }
 
+// A mast 60 m away as one ring sees it from a moving car: its sightings lie at about one
+// height, scattered across the mast by the firing columns (0.2 deg, 0.2 m there). The edge fit
+// runs along that scatter; the pole match is the mast's vertical axis.
+TEST(CorrespondenceFinder, MatchesPolesToTheVerticalThroughTheirSightings) {
+  VoxelMapConfig config;
+  config.max_merge = 1;
+  VoxelMap map(config);
+  std::vector<Eigen::Vector3d> mast, wide;
+  for (int i = 0; i < 5; ++i)
+    mast.emplace_back(60.0 + 0.01 * (i % 2), -0.2 + 0.1 * i, 4.0 + 0.01 * i);
+  for (int i = 0; i < 6; ++i) wide.emplace_back(-40.0, 0.7 * i, 6.0);  // sightings 0.7 m apart
+  map.Insert(FeatureClass::kEdge, mast);
+  map.Insert(FeatureClass::kEdge, wide);
+  const CorrespondenceFinder finder(CorrespondenceConfig{});
+  const Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+
+  const auto edge = finder.MatchEdge({60.0, 0.05, 4.0}, T, map);
+  ASSERT_TRUE(edge.has_value());
+  EXPECT_GT(std::abs(edge->direction_world.y()), 0.99);  // across the mast
+  const auto pole = finder.MatchPole({60.0, 0.05, 4.0}, T, map);
+  ASSERT_TRUE(pole.has_value());
+  EXPECT_EQ(pole->direction_world, Eigen::Vector3d::UnitZ());
+  EXPECT_NEAR(pole->line_point_world.x(), 60.005, 0.01);
+  EXPECT_NEAR(pole->line_point_world.y(), 0.0, 1e-6);  // the map stores floats
+  EXPECT_DOUBLE_EQ(pole->weight, 1.0 / CorrespondenceConfig{}.sigma_pole_m);
+  // Its residual is horizontal: the same point 1 m higher matches the same axis.
+  const auto higher = finder.MatchPole({60.0, 0.05, 4.9}, T, map);
+  ASSERT_TRUE(higher.has_value());
+  EXPECT_LT((higher->line_point_world - pole->line_point_world).head<2>().norm(), 1e-9);
+  // Neighbours spread wider than pole_max_spread_m (0.57 m RMS here) are no pole.
+  EXPECT_FALSE(finder.MatchPole({-40.0, 2.1, 6.0}, T, map).has_value());
+  // Nothing near: no match.
+  EXPECT_FALSE(finder.MatchPole({30.0, 0.0, 4.0}, T, map).has_value());
+
+  FeatureCloud scan;
+  scan.poles = {{60.0, 0.05, 4.0}, {30.0, 0.0, 4.0}};
+  MatchCache cache(scan);
+  EXPECT_EQ(cache.Update(finder, T, map, 0.02), 2);
+  const Correspondences c = cache.Collect();
+  ASSERT_EQ(c.lines.size(), 1u);
+  EXPECT_EQ(c.lines[0].direction_world, Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(finder.Find(scan, T, map).lines.size(), 1u);
+}
+
 TEST(MatchCache, SearchesAgainOnlyWhatMoved) {
   const VoxelMap map = TestMap();
   const CorrespondenceFinder finder(CorrespondenceConfig{});

@@ -6,6 +6,7 @@
 
 #include "common/params.h"
 #include "common/stopwatch.h"
+#include "estimator/frontend/narrow_objects.h"
 #include "estimator/frontend/point_flags.h"
 
 namespace galio {
@@ -28,7 +29,20 @@ const FeatureExtractionConfig& Checked(const FeatureExtractionConfig& c) {
         "edge_support_ratio must be in [0, 1]");
   check(s.suppression_radius >= 0, "suppression_radius must be >= 0");
   check(s.suppression_break_m >= 0, "suppression_break_m must be >= 0");
+  check(s.narrow_max_width_m >= 0, "narrow_max_width_m must be >= 0");
+  check(s.narrow_break_m > 0, "narrow_break_m must be > 0");
+  check(s.narrow_min_range_m <= s.narrow_max_range_m,
+        "narrow_min_range_m must be <= narrow_max_range_m");
   return c;
+}
+
+NarrowObjectLimits NarrowLimits(const FeatureSelectionConfig& s) {
+  NarrowObjectLimits limits;
+  limits.max_width_m = s.narrow_max_width_m;
+  limits.break_m = s.narrow_break_m;
+  limits.min_range_m = s.narrow_min_range_m;
+  limits.max_range_m = s.narrow_max_range_m;
+  return limits;
 }
 
 }  // namespace
@@ -38,7 +52,8 @@ FeatureExtractor::FeatureExtractor(const FeatureExtractionConfig& config)
       image_(config.image),
       ground_(config.ground),
       smoothness_evaluator_(config.smoothness, config.image.num_columns),
-      voxel_(config.selection.less_flat_voxel_m) {
+      voxel_(config.selection.less_flat_voxel_m),
+      narrow_(NarrowLimits(config.selection)) {
   // Standard deviation of c from range noise alone, times r (smoothness.h).
   const double h2 = 2.0 * config_.smoothness.half_window;
   noise_floor_ =
@@ -94,6 +109,7 @@ void FeatureExtractor::Extract(const LidarScan& scan, ScanFeatures* out) {
       b = e;
     }
   }
+  SelectNarrowObjects(out);
 
   // Less flat: every usable non-ground return that is not edge-like, thinned by voxels.
   less_flat_xyz_.clear();
@@ -165,6 +181,18 @@ void FeatureExtractor::SelectSector(int b, int e, int ring_begin, int ring_end,
     }
   }
   PickLowest(sel.max_surfaces_per_sector, edges, ring_begin, ring_end, &out->surfaces);
+}
+
+void FeatureExtractor::SelectNarrowObjects(ScanFeatures* out) {
+  using namespace point_flags;
+  // Independent of LOAM's picks: a crane leg's nearest corner may be an edge too, matched to
+  // the line its own neighbours fit, which far away runs across the leg.
+  narrow_.Find(image_, flags_, kGround | kNearGround | kGroundCandidate, &narrow_returns_);
+  for (const NarrowObjectReturn& n : narrow_returns_) {
+    FeaturePoint f = ToFeature(n.index);
+    f.p *= 1.0f + n.half_width / image_.points()[n.index].range;
+    out->poles.push_back(f);
+  }
 }
 
 int FeatureExtractor::PickLowest(int max_picks, int earlier_picks, int ring_begin, int ring_end,

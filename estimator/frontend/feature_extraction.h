@@ -1,6 +1,7 @@
 // The LiDAR front end: one scan in, LOAM features (Zhang & Singh 2014, section V-A), road
 // points and the road plane out. Reads like the pipeline:
-//   range image -> ground segmentation -> smoothness -> per-sector selection -> voxel filter.
+//   range image -> ground segmentation -> smoothness -> per-sector selection -> narrow objects
+//   -> voxel filter.
 //
 // Selection: every ring is cut into num_sectors equal azimuth sectors. In each, up to
 // max_edges_per_sector returns with the largest fold |f| (smoothness.h: LOAM's smoothness
@@ -26,6 +27,7 @@
 
 #include "common/sensor_data.h"
 #include "estimator/frontend/ground_segmentation.h"
+#include "estimator/frontend/narrow_objects.h"
 #include "estimator/frontend/range_image.h"
 #include "estimator/frontend/scan_features.h"
 #include "estimator/frontend/smoothness.h"
@@ -49,6 +51,12 @@ struct FeatureSelectionConfig {
   double suppression_break_m = 0.3;  // a range step this large ends the blocking: beyond it
                                      // lies another surface [m]
   double less_flat_voxel_m = 0.2;    // voxel edge of the less-flat set [m]
+  // Narrow objects (poles, masts, crane legs): a ring crosses them in a run of returns too
+  // short for a smoothness window, with nothing or only something farther on either side.
+  double narrow_max_width_m = 2.0;  // widest run taken as a narrow object [m]; 0: none
+  double narrow_break_m = 1.0;      // a neighbour this much farther bounds a run [m]
+  double narrow_min_range_m = 10;   // nearer or farther narrow objects are left out
+  double narrow_max_range_m = 100;  // (narrow_objects.h) [m]
 
   template <class V>
   void VisitParams(V& v) {
@@ -71,6 +79,14 @@ struct FeatureSelectionConfig {
              "range step between neighbours that ends a pick's blocking");
     v.Double("less_flat_voxel_m", &less_flat_voxel_m, "m", 0.01, 10,
              "voxel edge of the less-flat surface set");
+    v.Double("narrow_max_width_m", &narrow_max_width_m, "m", 0, 20,
+             "widest run of returns taken as a narrow object (pole); 0: none");
+    v.Double("narrow_break_m", &narrow_break_m, "m", 0.05, 100,
+             "range step to a farther neighbour that bounds a narrow object's run");
+    v.Double("narrow_min_range_m", &narrow_min_range_m, "m", 0, 1000,
+             "nearest range of a narrow object's middle return");
+    v.Double("narrow_max_range_m", &narrow_max_range_m, "m", 0, 1000,
+             "farthest range of a narrow object's middle return");
   }
 };
 
@@ -121,6 +137,9 @@ class FeatureExtractor {
   // The ring's points are points()[ring_begin, ring_end).
   void SelectSector(int b, int e, int ring_begin, int ring_end, uint8_t edge_excluded,
                     ScanFeatures* out);
+  // Appends the middle return of each narrow object's run that the ring above or below
+  // crosses too (narrow_objects.h) to out->poles.
+  void SelectNarrowObjects(ScanFeatures* out);
   // Picks up to max_picks of ranked_ in ascending key order, skipping blocked returns, and
   // appends them to *out; earlier_picks were made before in this sector. Returns the count.
   int PickLowest(int max_picks, int earlier_picks, int ring_begin, int ring_end,
@@ -134,6 +153,8 @@ class FeatureExtractor {
   GroundSegmenter ground_;
   SmoothnessEvaluator smoothness_evaluator_;
   VoxelDownsampler voxel_;
+  NarrowObjectFinder narrow_;
+  std::vector<NarrowObjectReturn> narrow_returns_;
   float noise_floor_;  // edge noise floor times range [m]: |fold| must exceed noise_floor_ / r
   std::vector<uint8_t> flags_;
   std::vector<float> smoothness_;

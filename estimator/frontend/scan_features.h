@@ -42,7 +42,10 @@ struct ScanFeatures {
   double t_start = 0;  // [s] dataset time of the scan's first firing: FeaturePoint::time is
                        // relative to this
   double t_end = 0;    // [s] dataset time of the scan's last firing
-  std::vector<FeaturePoint> edges;     // sharp points: largest smoothness, never ground
+  std::vector<FeaturePoint> edges;  // sharp points: largest smoothness, never ground
+  // One return per ring crossing a narrow standing object (narrow_objects.h), matched to a
+  // vertical line; the map keeps them with the edges.
+  std::vector<FeaturePoint> poles;
   std::vector<FeaturePoint> surfaces;  // flat points off the ground: smallest smoothness
   // All non-ground points that are not edge-like, one per voxel (the measured point nearest
   // the voxel's centroid, so each keeps a true firing time): the "less flat" set for the map.
@@ -53,6 +56,7 @@ struct ScanFeatures {
 
   void Clear() {
     edges.clear();
+    poles.clear();
     surfaces.clear();
     surfaces_less_flat.clear();
     ground.clear();

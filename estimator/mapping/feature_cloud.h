@@ -35,6 +35,9 @@ struct FeatureCloud {
   std::vector<Eigen::Vector3d> edges;     // [m]
   std::vector<Eigen::Vector3d> surfaces;  // [m]
   std::vector<Eigen::Vector3d> ground;    // [m]
+  // Registration only: points on narrow standing objects, matched to vertical lines through
+  // the map's edges (the map stores them as edges).
+  std::vector<Eigen::Vector3d> poles;  // [m]
 
   const std::vector<Eigen::Vector3d>& Of(FeatureClass c) const {
     switch (c) {

@@ -52,6 +52,28 @@ std::optional<LineMatch> CorrespondenceFinder::MatchEdge(const Eigen::Vector3d& 
   return LineMatch{point_body, s.centroid, u, SqrtInformation(FeatureClass::kEdge)};
 }
 
+std::optional<LineMatch> CorrespondenceFinder::MatchPole(const Eigen::Vector3d& point_body,
+                                                         const Eigen::Isometry3d& T_world_imu,
+                                                         const VoxelMap& map) const {
+  constexpr int kMinPoleNeighbors = 3;
+  const int k = config_.num_neighbors;
+  Eigen::Vector3d neighbors[kMaxNeighbors];
+  double sq_dist[kMaxNeighbors];
+  const Eigen::Vector3d q = T_world_imu * point_body;
+  const int n =
+      map.KNearest(FeatureClass::kEdge, q, k, config_.neighbor_radius_m, neighbors, sq_dist);
+  if (n < kMinPoleNeighbors) return std::nullopt;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  for (int i = 0; i < n; ++i) centroid += neighbors[i].head<2>();
+  centroid /= n;
+  double spread_sq = 0;
+  for (int i = 0; i < n; ++i) spread_sq += (neighbors[i].head<2>() - centroid).squaredNorm();
+  if (spread_sq / n > config_.pole_max_spread_m * config_.pole_max_spread_m) return std::nullopt;
+  if ((q.head<2>() - centroid).norm() > config_.max_point_distance_m) return std::nullopt;
+  return LineMatch{point_body, Eigen::Vector3d(centroid.x(), centroid.y(), q.z()),
+                   Eigen::Vector3d::UnitZ(), 1.0 / config_.sigma_pole_m};
+}
+
 std::optional<PlaneMatch> CorrespondenceFinder::MatchPlane(FeatureClass c,
                                                            const Eigen::Vector3d& point_body,
                                                            const Eigen::Isometry3d& T_world_imu,
@@ -92,6 +114,9 @@ Correspondences CorrespondenceFinder::Find(const FeatureCloud& features_body,
   out.planes.reserve(features_body.surfaces.size() + features_body.ground.size());
   for (const Eigen::Vector3d& p : features_body.edges) {
     if (auto m = MatchEdge(p, T_world_imu, map)) out.lines.push_back(*m);
+  }
+  for (const Eigen::Vector3d& p : features_body.poles) {
+    if (auto m = MatchPole(p, T_world_imu, map)) out.lines.push_back(*m);
   }
   out.count[static_cast<int>(FeatureClass::kEdge)] = static_cast<int>(out.lines.size());
   for (FeatureClass c : {FeatureClass::kSurface, FeatureClass::kGround}) {

@@ -10,6 +10,13 @@
 //    of it, and the spread within the plane must be two-dimensional (middle eigenvalue >
 //    plane_min_spread_ratio times the smallest), because neighbours along one scan ring are
 //    collinear and leave the normal undetermined about that line.
+//  - pole (a narrow standing object's return, narrow_objects.h): the edge map's neighbours,
+//    at least 3, must lie within pole_max_spread_m (RMS, horizontally) of their horizontal
+//    centroid; the line is the vertical through it. A far pole's neighbours come from one
+//    ring's sightings at about one height, whose principal direction runs across the pole, so
+//    the object's known shape replaces the fit. The match fixes only the horizontal position:
+//    a pole says nothing about height or tilt, the map's weak directions where the road is
+//    all else in view.
 // A match is rejected when q lies farther than max_point_distance_m from its line or plane.
 // The matches keep the body-frame point, so any optimiser can put the same residual on its own
 // pose block (see feature_residuals.h).
@@ -37,6 +44,10 @@ struct CorrespondenceConfig {
   double sigma_edge_m = 0.05;          // point-to-line distance noise, 1 sigma [m]
   double sigma_surface_m = 0.05;       // point-to-plane distance noise, 1 sigma [m]
   double sigma_ground_m = 0.05;        // point-to-ground-plane distance noise, 1 sigma [m]
+  double pole_max_spread_m = 0.5;      // pole: RMS horizontal spread of the neighbours [m]
+  // Point-to-pole-axis noise: a return's bearing is quantised to the 0.2 deg firing columns,
+  // 0.1-0.3 m across a pole 30-90 m away [m].
+  double sigma_pole_m = 0.1;
 
   template <class V>
   void VisitParams(V& v) {
@@ -56,6 +67,9 @@ struct CorrespondenceConfig {
     v.Double("sigma_edge_m", &sigma_edge_m, "m", 1e-4, 10, "point-to-line noise sigma");
     v.Double("sigma_surface_m", &sigma_surface_m, "m", 1e-4, 10, "point-to-plane noise sigma");
     v.Double("sigma_ground_m", &sigma_ground_m, "m", 1e-4, 10, "point-to-ground noise sigma");
+    v.Double("pole_max_spread_m", &pole_max_spread_m, "m", 0.01, 10,
+             "pole: largest RMS horizontal spread of the neighbours");
+    v.Double("sigma_pole_m", &sigma_pole_m, "m", 1e-4, 10, "point-to-pole-axis noise sigma");
   }
 };
 
@@ -103,6 +117,9 @@ class CorrespondenceFinder {
   std::optional<PlaneMatch> MatchPlane(FeatureClass c, const Eigen::Vector3d& point_body,
                                        const Eigen::Isometry3d& T_world_imu,
                                        const VoxelMap& map) const;
+  std::optional<LineMatch> MatchPole(const Eigen::Vector3d& point_body,
+                                     const Eigen::Isometry3d& T_world_imu,
+                                     const VoxelMap& map) const;
 
   double SqrtInformation(FeatureClass c) const;
 

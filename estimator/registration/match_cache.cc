@@ -10,6 +10,8 @@ constexpr FeatureClass kPlaneClasses[2] = {FeatureClass::kSurface, FeatureClass:
 MatchCache::MatchCache(const FeatureCloud& features_body) : features_(features_body) {
   edge_matched_at_.resize(features_.edges.size());
   edges_.resize(features_.edges.size());
+  pole_matched_at_.resize(features_.poles.size());
+  poles_.resize(features_.poles.size());
   for (int c = 0; c < 2; ++c) {
     const size_t n = features_.Of(kPlaneClasses[c]).size();
     plane_matched_at_[c].resize(n);
@@ -45,6 +47,13 @@ int MatchCache::Update(const CorrespondenceFinder& finder, const Eigen::Isometry
     }
     matched += static_cast<int>(pending_.size());
   }
+  for (size_t i = 0; i < features_.poles.size(); ++i) {
+    const Eigen::Vector3d q = T_world_imu * features_.poles[i];
+    if (!first_ && (q - pole_matched_at_[i]).squaredNorm() <= reuse_sq) continue;
+    poles_[i] = finder.MatchPole(features_.poles[i], T_world_imu, map);
+    pole_matched_at_[i] = q;
+    ++matched;
+  }
   first_ = false;
   return matched;
 }
@@ -52,6 +61,9 @@ int MatchCache::Update(const CorrespondenceFinder& finder, const Eigen::Isometry
 Correspondences MatchCache::Collect() const {
   Correspondences out;
   for (const auto& m : edges_) {
+    if (m) out.lines.push_back(*m);
+  }
+  for (const auto& m : poles_) {
     if (m) out.lines.push_back(*m);
   }
   out.count[static_cast<int>(FeatureClass::kEdge)] = static_cast<int>(out.lines.size());

@@ -28,7 +28,7 @@ class MatchCache {
   int Update(const CorrespondenceFinder& finder, const Eigen::Isometry3d& T_world_imu,
              const VoxelMap& map, double reuse_distance_m);
 
-  // The current matches, edges first, then surfaces, then ground.
+  // The current matches: edges, then poles (as lines), then surfaces, then ground.
   Correspondences Collect() const;
 
  private:
@@ -36,6 +36,8 @@ class MatchCache {
   bool first_ = true;
   std::vector<Eigen::Vector3d> edge_matched_at_;  // world position at the last match [m]
   std::vector<std::optional<LineMatch>> edges_;
+  std::vector<Eigen::Vector3d> pole_matched_at_;
+  std::vector<std::optional<LineMatch>> poles_;
   std::vector<Eigen::Vector3d> plane_matched_at_[2];  // surface, ground
   std::vector<std::optional<PlaneMatch>> planes_[2];
   std::vector<size_t> pending_;         // scratch: features to match this round
