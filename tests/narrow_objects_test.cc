@@ -37,7 +37,9 @@ test_worlds::AnalyticWorld Quay() {
 LidarScan StaticScan(const test_worlds::AnalyticWorld& world, uint64_t seed) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.translation().z() = kSensorHeightM;
-  return Vlp16Model(Vlp16Config(), seed).Scan(0, 0.0, [T](double) { return T; }, world, 2);
+  return Vlp16Model(Vlp16Config(), seed)
+      .Scan(
+          0, 0.0, [T](double) { return T; }, world, 2);
 }
 
 double HorizontalDistance(const FeaturePoint& f, const Eigen::Vector2d& axis) {
@@ -99,11 +101,11 @@ TEST(NarrowObjects, PartlyHiddenRunsAreNotObjects) {
   test_worlds::AnalyticWorld w;
   w.AddPlane({0, 0, 1}, 0, Material::kAsphalt);
   w.AddBox({9.5, -2.0, 0}, {10.5, 0.1, 8}, Material::kConcrete);  // 10 m ahead, to the right
-  w.AddBox({29.8, 0.0, 0}, {30.2, 0.4, 12}, Material::kMetal);  // the mast, mostly hidden
+  w.AddBox({29.8, 0.0, 0}, {30.2, 0.4, 12}, Material::kMetal);    // the mast, mostly hidden
   const ScanFeatures f = Features(StaticScan(w, 5), FeatureSelectionConfig().narrow_max_width_m);
   for (const FeaturePoint& e : f.poles) {
-    EXPECT_FALSE(e.p.x() > 29 && e.p.x() < 31) << "pole return on the hidden mast at "
-                                                << e.p.transpose();
+    EXPECT_FALSE(e.p.x() > 29 && e.p.x() < 31)
+        << "pole return on the hidden mast at " << e.p.transpose();
   }
 }
 

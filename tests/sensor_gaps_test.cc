@@ -15,6 +15,7 @@
 #include "estimator/imu/imu_preintegration.h"
 #include "estimator/spline/se3_spline.h"
 #include "report/report_writer.h"
+#include "tests/spline_imu.h"
 
 namespace galio {
 namespace {
@@ -39,14 +40,8 @@ Se3Spline CarSpline() {
 // Exact 400 Hz readings over [t0, t1] without those strictly inside (gap_from, gap_to).
 std::vector<ImuSample> Readings(const Se3Spline& s, double t0, double t1, double gap_from,
                                 double gap_to, const Eigen::Vector3d& g) {
-  std::vector<ImuSample> out;
-  for (int k = 0; t0 + k * 0.0025 <= t1 + 1e-12; ++k) {
-    const double t = t0 + k * 0.0025;
-    if (t > gap_from + 1e-9 && t < gap_to - 1e-9) continue;
-    const Se3Spline::Kinematics kin = s.Evaluate(t);
-    out.push_back({t, kin.omega_body, kin.T_world_body.rotation().transpose() * (kin.a_world - g)});
-  }
-  return out;
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  return test::WithGap(test::SynthesizeImu(s, t0, t1, g, zero, zero), gap_from, gap_to);
 }
 
 struct Bridged {

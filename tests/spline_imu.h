@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -29,6 +30,17 @@ inline std::vector<ImuSample> SynthesizeImu(const Se3Spline& s, double t0, doubl
     out.push_back(m);
   }
   return out;
+}
+
+// The readings without those strictly inside (gap_from, gap_to): a serial hiccup.
+inline std::vector<ImuSample> WithGap(std::vector<ImuSample> readings, double gap_from,
+                                      double gap_to) {
+  readings.erase(std::remove_if(readings.begin(), readings.end(),
+                                [&](const ImuSample& m) {
+                                  return m.t > gap_from + 1e-9 && m.t < gap_to - 1e-9;
+                                }),
+                 readings.end());
+  return readings;
 }
 
 }  // namespace galio::test

@@ -28,7 +28,8 @@ void NarrowObjectFinder::RingRuns(const RangeImage& image, const std::vector<uin
   const float break_m = static_cast<float>(limits.break_m);
   const double column_rad = kTwoPi / image.num_columns();
   // A run that could continue across the column wrap is skipped rather than judged by half.
-  const bool wraps = re > rb && pts[rb].column == 0 && pts[re - 1].column == image.num_columns() - 1;
+  const bool wraps =
+      re > rb && pts[rb].column == 0 && pts[re - 1].column == image.num_columns() - 1;
   for (int a = rb; a < re;) {
     int b = a;
     bool usable = !(flags[a] & excluded);

@@ -28,9 +28,9 @@
 namespace galio {
 
 struct NarrowObjectLimits {
-  double max_width_m = 2.0;   // [m]
-  double break_m = 1.0;       // [m]
-  double min_range_m = 10.0;  // [m]
+  double max_width_m = 2.0;    // [m]
+  double break_m = 1.0;        // [m]
+  double min_range_m = 10.0;   // [m]
   double max_range_m = 100.0;  // [m]
 };
 
