@@ -13,6 +13,7 @@
 
 #include "drivers/files/tum_io.h"
 #include "tests/cli_runner.h"
+#include "tests/suite_setup.h"
 
 namespace galio {
 namespace {
@@ -39,13 +40,15 @@ class BadRevolutionCli : public ::testing::Test {
         new fs::path(fs::temp_directory_path() / ("galio_badrev_" + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
+    setup_.Reset();
     const Result sim = Galio("simulate --scene block --duration 4 --no-render --threads 1 --out " +
                              (*root_ / "clean").string());
-    ASSERT_EQ(sim.status, 0) << sim.output;
+    if (!setup_.Require(sim.status == 0, "simulate: " + sim.output)) return;
     const Result est = Galio("estimate " + (*root_ / "clean").string() + " --no-gps --out " +
                              (*root_ / "clean_run").string());
-    ASSERT_EQ(est.status, 0) << est.output;
+    setup_.Require(est.status == 0, "estimate: " + est.output);
   }
+  void SetUp() override { setup_.Check(); }
   static void TearDownTestSuite() {
     fs::remove_all(*root_);
     delete root_;
@@ -57,6 +60,7 @@ class BadRevolutionCli : public ::testing::Test {
     return to;
   }
   static fs::path* root_;
+  static inline test::SuiteSetup setup_;
 };
 fs::path* BadRevolutionCli::root_ = nullptr;
 

@@ -26,6 +26,7 @@
 #include "evaluation/trajectory_metrics.h"
 #include "sensor_models/gnss/utc_time.h"
 #include "tests/cli_runner.h"
+#include "tests/suite_setup.h"
 
 namespace galio {
 namespace {
@@ -174,16 +175,18 @@ class BlockFaults : public ::testing::Test {
                                                       "_" + std::to_string(::getpid())));
     fs::remove_all(*root_);
     fs::create_directories(*root_);
+    setup_.Reset();
     const Result sim =
         Galio(std::string("simulate --scene block --seed 6 --no-render --threads 1 ") +
               (kSlow ? "--set vehicle.speed_kmh=12" : "--duration 40") + " --out " +
               (*root_ / "clean").string());
-    ASSERT_EQ(sim.status, 0) << sim.output;
+    if (!setup_.Require(sim.status == 0, "simulate: " + sim.output)) return;
     const Result est = Galio("estimate " + (*root_ / "clean").string() + " --no-map --out " +
                              (*root_ / "clean_run").string());
-    ASSERT_EQ(est.status, 0) << est.output;
-    ASSERT_NE(est.output.find("events: none"), std::string::npos) << est.output;
+    setup_.Require(est.status == 0 && est.output.find("events: none") != std::string::npos,
+                   "estimate of the clean drive: " + est.output);
   }
+  void SetUp() override { setup_.Check(); }
   static void TearDownTestSuite() {
     fs::remove_all(*root_);
     delete root_;
@@ -230,6 +233,7 @@ class BlockFaults : public ::testing::Test {
   }
 
   static fs::path* root_;
+  static inline test::SuiteSetup setup_;
 };
 template <bool kSlow>
 fs::path* BlockFaults<kSlow>::root_ = nullptr;

@@ -16,6 +16,7 @@
 #include "drivers/velodyne/vlp16_geometry.h"
 #include "drivers/velodyne/vlp16_pcap_decoding.h"
 #include "tests/cli_runner.h"
+#include "tests/suite_setup.h"
 #include "tests/vlp16_pcl_oracle.h"
 
 namespace galio {
@@ -42,13 +43,16 @@ class Vlp16SimulatePcap : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("galio_vlp16_pcap_" + std::to_string(::getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
+    setup_.Reset();
     const test_cli::Result r = test_cli::Galio(
         "simulate --scene block --seed 4 --duration 2 --no-render --threads 2 --pcap --out " +
         (dir_ / "ds").string());
-    ASSERT_EQ(r.status, 0) << r.output;
+    setup_.Require(r.status == 0, "simulate: " + r.output);
   }
+  void SetUp() override { setup_.Check(); }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;
+  static inline test::SuiteSetup setup_;
 };
 fs::path Vlp16SimulatePcap::dir_;
 
