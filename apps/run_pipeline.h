@@ -2,7 +2,7 @@
 // pose graph, the map builder, and the files a run writes (trajectories, timing.csv,
 // status.csv, gps.csv, origin.yaml, trajectory_wgs84.csv, map.pcd, events.csv). `galio estimate`
 // feeds it from a dataset folder and `galio live` from the devices; both give the same outputs.
-// status.csv's columns, their formats and meanings: kStatusColumns in run_pipeline.cc.
+// status.csv's columns, their formats and meanings: kStatusColumns in status_table.cc.
 //
 // Feed in time order: the IMU up to (and one sample past) a revolution's last firing, then the
 // revolution. Fixes may come at any time before the first revolution after them; each waits
@@ -124,7 +124,7 @@ class RunPipeline {
   SolveCounts FailedSolves() const;
   // status.csv's `solve` for a revolution: "ok", or which solves failed since `before`.
   std::string SolveOutcome(const ScanEstimate& e, const SolveCounts& before);
-  // timing.csv's and status.csv's rows (the columns: kStatusColumns in run_pipeline.cc).
+  // timing.csv's and status.csv's rows (the columns: kStatusColumns in status_table.cc).
   void WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms, double map_ms,
                  const std::string& solve);
   void CloseTables();

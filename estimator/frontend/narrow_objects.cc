@@ -21,11 +21,9 @@ bool Bounds(const std::vector<ImagePoint>& pts, int k, int e, int rb, int re, fl
 
 void NarrowObjectFinder::RingRuns(const RangeImage& image, const std::vector<uint8_t>& flags,
                                   uint8_t excluded, int ring) {
-  const NarrowObjectLimits& limits = limits_;
-  std::vector<Run>* runs = &runs_[ring];
   const std::vector<ImagePoint>& pts = image.points();
   const int rb = image.RingBegin(ring), re = image.RingEnd(ring);
-  const float break_m = static_cast<float>(limits.break_m);
+  const float break_m = static_cast<float>(limits_.break_m);
   const double column_rad = kTwoPi / image.num_columns();
   // A run that could continue across the column wrap is skipped rather than judged by half.
   const bool wraps =
@@ -38,19 +36,19 @@ void NarrowObjectFinder::RingRuns(const RangeImage& image, const std::vector<uin
       ++b;
       usable = usable && !(flags[b] & excluded);
     }
-    const int next = b + 1;
     if (usable && !(wraps && (a == rb || b == re - 1)) && Bounds(pts, a - 1, a, rb, re, break_m) &&
         Bounds(pts, b + 1, b, rb, re, break_m)) {
       const int mid = (a + b) / 2;
       const int columns = pts[b].column - pts[a].column + 1;
       const double range = pts[mid].range;
       const double width = columns * column_rad * range;
-      if (width <= limits.max_width_m && range >= limits.min_range_m &&
-          range <= limits.max_range_m) {
-        runs->push_back({mid, pts[mid].column, columns, pts[mid].range, static_cast<float>(width)});
+      if (width <= limits_.max_width_m && range >= limits_.min_range_m &&
+          range <= limits_.max_range_m) {
+        runs_[ring].push_back(
+            {mid, pts[mid].column, columns, pts[mid].range, static_cast<float>(width)});
       }
     }
-    a = next;
+    a = b + 1;
   }
 }
 
