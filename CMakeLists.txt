@@ -49,6 +49,7 @@ add_subdirectory(report)
 add_subdirectory(sim)
 add_subdirectory(drivers)
 add_subdirectory(apps)
+add_subdirectory(closed_loop)
 
 # libFuzzer targets (fuzz/), clang only; ci/fuzz.sh configures and runs them.
 option(GALIO_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)

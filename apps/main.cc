@@ -8,6 +8,7 @@
 #include <exception>
 
 #include "apps/decode_command.h"
+#include "apps/drive_command.h"
 #include "apps/estimate_command.h"
 #include "apps/evaluate_command.h"
 #include "apps/live_command.h"
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   galio::AddRunCommand(&app);
   galio::AddStreamCommand(&app);
   galio::AddLiveCommand(&app);
+  galio::AddDriveCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

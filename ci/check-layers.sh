@@ -16,6 +16,8 @@ declare -A forbidden=(
   [galio_sensor_models]='ceres|mujoco|embree|cairo|galio_(estimator|sim|report|drivers)'
   [galio_report]='ceres|mujoco|embree|galio_(estimator|sim|drivers|sensor_models)'
   [galio_estimator]='mujoco|embree|yaml|pcap|cairo|galio_(sim|drivers|report|sensor_models)'
+  [galio_pipeline]='mujoco|embree|cairo|galio_(sim|report|closed_loop)'
+  [galio_sim]='galio_(pipeline|closed_loop)'
 )
 status=0
 for lib in "${!forbidden[@]}"; do

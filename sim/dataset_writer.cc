@@ -27,16 +27,31 @@ std::string SixDigits(int index) {
 
 }  // namespace
 
+std::string ImuCsvRow(const ImuSample& s) {
+  char row[512];
+  std::snprintf(row, sizeof(row), "%.6f,%.9f,%.9f,%.9f,%.8f,%.8f,%.8f\n", s.t, s.gyro.x(),
+                s.gyro.y(), s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z());
+  return row;
+}
+
+std::string ScanIndexRow(const std::string& file, double t_start, double t_end) {
+  char times[96];
+  std::snprintf(times, sizeof(times), ",%.9f,%.9f\n", t_start, t_end);
+  return file + times;
+}
+
+std::string ScanFileName(int index) { return SixDigits(index) + ".pcd"; }
+
 DatasetWriter::DatasetWriter(const std::string& out_dir, bool overwrite, bool kitti)
     : staging_(out_dir, overwrite), kitti_(kitti) {
   staging_.CreateSubdirectory("lidar");
   if (kitti_) staging_.CreateSubdirectory("kitti/velodyne");
 
   imu_ = OpenOrThrow(StagedPath("imu.csv"), "w");
-  std::fprintf(imu_, "t,wx,wy,wz,ax,ay,az\n");
+  std::fputs(kImuCsvHeader, imu_);
   nmea_ = OpenOrThrow(StagedPath("gnss.nmea"), "wb");
   lidar_index_ = OpenOrThrow(StagedPath("lidar/index.csv"), "w");
-  std::fprintf(lidar_index_, "file,t_start,t_end\n");
+  std::fputs(kScanIndexHeader, lidar_index_);
   if (kitti_) kitti_times_ = OpenOrThrow(StagedPath("kitti/times.txt"), "w");
 }
 
@@ -50,19 +65,16 @@ std::string DatasetWriter::StagedPath(const std::string& relative) const {
   return staging_.Path(relative);
 }
 
-void DatasetWriter::AddImu(const ImuSample& s) {
-  std::fprintf(imu_, "%.6f,%.9f,%.9f,%.9f,%.8f,%.8f,%.8f\n", s.t, s.gyro.x(), s.gyro.y(),
-               s.gyro.z(), s.accel.x(), s.accel.y(), s.accel.z());
-}
+void DatasetWriter::AddImu(const ImuSample& s) { std::fputs(ImuCsvRow(s).c_str(), imu_); }
 
 void DatasetWriter::AddNmea(const std::string& sentences) {
   std::fwrite(sentences.data(), 1, sentences.size(), nmea_);
 }
 
 void DatasetWriter::AddScan(int index, const LidarScan& scan) {
-  const std::string name = SixDigits(index) + ".pcd";
+  const std::string name = ScanFileName(index);
   WritePcd(StagedPath("lidar/" + name), scan);
-  std::fprintf(lidar_index_, "%s,%.9f,%.9f\n", name.c_str(), scan.t_start, scan.t_end);
+  std::fputs(ScanIndexRow(name, scan.t_start, scan.t_end).c_str(), lidar_index_);
   if (kitti_) {
     // KITTI odometry layout: float32 x, y, z, reflectance in [0, 1]; one time per scan.
     std::vector<float> data;
@@ -85,13 +97,17 @@ void DatasetWriter::WriteReferenceIns(const Trajectory& reference) {
   WriteTum(StagedPath("reference_ins.tum"), reference);
 }
 
-void DatasetWriter::WriteMeta(const YAML::Node& meta) {
-  std::ofstream out(StagedPath("meta.yaml"));
+std::string MetaYamlText(const YAML::Node& meta) {
   YAML::Emitter emitter;
   emitter.SetDoublePrecision(12);
   emitter << meta;
-  out << "# galio simulated dataset; format: docs/formats.md, 'The dataset folder'\n"
-      << emitter.c_str() << "\n";
+  return std::string("# galio simulated dataset; format: docs/formats.md, 'The dataset folder'\n") +
+         emitter.c_str() + "\n";
+}
+
+void DatasetWriter::WriteMeta(const YAML::Node& meta) {
+  std::ofstream out(StagedPath("meta.yaml"));
+  out << MetaYamlText(meta);
   if (!out) throw std::runtime_error("write failed for meta.yaml");
 }
 

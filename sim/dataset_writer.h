@@ -15,6 +15,19 @@
 
 namespace galio {
 
+// imu.csv's header and a row of it, and the header and a row of lidar/index.csv, as the
+// writer formats them (each row ends in a newline). What a dataset holds is these values
+// rounded: a closed-loop drive hands its estimator the same, so that its recording replays to
+// the same estimate.
+inline constexpr const char* kImuCsvHeader = "t,wx,wy,wz,ax,ay,az\n";
+std::string ImuCsvRow(const ImuSample& s);
+inline constexpr const char* kScanIndexHeader = "file,t_start,t_end\n";
+std::string ScanIndexRow(const std::string& file, double t_start, double t_end);
+// lidar/index.csv's file name of revolution `index`.
+std::string ScanFileName(int index);
+// meta.yaml's text for its content.
+std::string MetaYamlText(const YAML::Node& meta);
+
 class DatasetWriter {
  public:
   // Throws std::runtime_error when `out_dir` exists and is not empty (unless `overwrite`),

@@ -297,7 +297,10 @@ DriveCommand PathFollower::Update(double t, const Eigen::Isometry3d& T_world_bod
   };
   if (hold || reached_end_) return brake();
 
-  const Eigen::Isometry3d T = pose_source_ ? pose_source_(t) : T_world_body_true;
+  const std::optional<Eigen::Isometry3d> source =
+      pose_source_ ? pose_source_(t) : std::optional<Eigen::Isometry3d>(T_world_body_true);
+  if (!source) return brake();
+  const Eigen::Isometry3d& T = *source;
   s_ = path_.Project(T.translation().head<2>(), s_ - 2.0, s_ + 5.0);
   if (s_ >= path_.length() - 0.05) {
     reached_end_ = true;

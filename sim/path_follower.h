@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "sim/scene.h"
@@ -118,7 +119,9 @@ struct DriveCommand {
   double brake_torque_nm = 0;                      // at each wheel
 };
 
-using PoseSource = std::function<Eigen::Isometry3d(double t)>;
+// The pose the controller steers on at time t; nullopt when there is none it may drive on
+// (no localisation yet, or it is lost): the car then brakes to a stop.
+using PoseSource = std::function<std::optional<Eigen::Isometry3d>(double t)>;
 
 class PathFollower {
  public:
@@ -134,6 +137,7 @@ class PathFollower {
                       bool hold);
 
   const ReferencePath& path() const { return path_; }
+  const VehicleGeometry& geometry() const { return geometry_; }
   double progress_m() const { return s_; }  // arc length of the body on the path
   double reference_speed() const { return v_ref_; }
   bool reached_end() const { return reached_end_; }

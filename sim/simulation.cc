@@ -18,14 +18,16 @@
 #include "drivers/velodyne/vlp16_pcap_recorder.h"
 #include "estimator/spline/se3_spline.h"
 #include "sensor_models/gnss/fix_error_stats.h"
-#include "sensor_models/gnss/nmea_encoder.h"
 #include "sensor_models/gnss/utc_time.h"
 #include "sensor_models/random.h"
+#include "sim/dataset_meta.h"
 #include "sim/dataset_pictures.h"
 #include "sim/dataset_writer.h"
 #include "sim/device_streams.h"
+#include "sim/pose_recorder.h"
 #include "sim/ray_caster.h"
 #include "sim/scene.h"
+#include "sim/sensor_streams.h"
 #include "sim/simulation_lidar.h"
 #include "sim/truth_feed.h"
 #include "sim/vehicle_sim.h"
@@ -35,52 +37,10 @@ namespace {
 
 using Clock = WallClock;
 
-// Knot spacing of the ground-truth spline [s]: fine enough that the spline follows the
-// chassis (error ~ a dt^2 / 6, micrometres), coarse enough to smooth contact chatter.
-constexpr double kTruthKnotSpacing = 0.005;
-
 Se3Spline FitTruth(const Trajectory& poses) {
   Se3Spline spline(poses.front().t, kTruthKnotSpacing);
   for (const StampedPose& p : poses) spline.Push(p.T_world_body);
   return spline;
-}
-
-// First multiple of 1/rate at or after t.
-double FirstTick(double t, double rate) { return std::ceil(t * rate - 1e-9) / rate; }
-
-Trajectory SampleTruth(const Se3Spline& spline, double rate) {
-  Trajectory out;
-  for (int64_t k = static_cast<int64_t>(std::ceil(spline.min_time() * rate - 1e-9));; ++k) {
-    const double t = static_cast<double>(k) / rate;
-    if (t > spline.max_time()) break;
-    out.push_back({t, spline.Pose(t)});
-  }
-  return out;
-}
-
-// The truth plus a first-order Gauss-Markov error per axis: a GNSS/INS reference solution.
-Trajectory ReferenceIns(const Se3Spline& spline, const ReferenceInsConfig& c, uint64_t seed) {
-  std::mt19937_64 rng(StreamSeed(seed, "reference_ins"));
-  std::normal_distribution<double> n01;
-  const double dt = 1.0 / c.rate_hz;
-  const double phi = std::exp(-dt / c.correlation_time_s);
-  const double drive = std::sqrt(1.0 - phi * phi);
-  const double att_sigma = DegToRad(c.attitude_sigma_deg);
-  Eigen::Vector3d dp(n01(rng), n01(rng), n01(rng)), dr(n01(rng), n01(rng), n01(rng));
-  dp *= c.position_sigma_m;
-  dr *= att_sigma;
-  Trajectory out;
-  for (const StampedPose& truth : SampleTruth(spline, c.rate_hz)) {
-    StampedPose p = truth;
-    p.T_world_body.translation() += dp;
-    p.T_world_body.linear() = ExpSO3(dr) * p.T_world_body.rotation();
-    out.push_back(p);
-    for (int i = 0; i < 3; ++i) {
-      dp[i] = phi * dp[i] + c.position_sigma_m * drive * n01(rng);
-      dr[i] = phi * dr[i] + att_sigma * drive * n01(rng);
-    }
-  }
-  return out;
 }
 
 // IMU samples and NMEA epochs of a run, in time order, with how long they took to compute.
@@ -97,32 +57,14 @@ ImuGnssRecord SynthesizeImuGnss(const Se3Spline& truth, const SimConfig& config,
                                 uint64_t seed) {
   const auto begin = Clock::now();
   ImuGnssRecord out;
-  // IMU: specific force and angular rate from the spline's analytic derivatives.
-  ImuModel imu(config.imu, seed);
-  const Eigen::Vector3d gravity_world(0, 0, -kWorldGravity);
-  for (double t = FirstTick(truth.min_time(), config.imu.rate_hz); t <= truth.max_time();
-       t = FirstTick(t + 0.5 / config.imu.rate_hz, config.imu.rate_hz)) {
-    ThrowIfStopRequested();
-    const Se3Spline::Kinematics k = truth.Evaluate(t);
-    const Eigen::Matrix3d R_world_imu = k.T_world_body.rotation();
-    const Eigen::Vector3d specific_force = R_world_imu.transpose() * (k.a_world - gravity_world);
-    out.imu.push_back(imu.Measure(t, k.omega_body, specific_force));
-  }
-
+  ImuStream(config.imu, seed).EmitUntil(truth, true, &out.imu);
   // GNSS at whole UTC seconds, from the antenna on the lever arm.
-  GpsReceiverModel gps(config.gps, origin, start_unix, seed);
-  const double gps_period = 1.0 / config.gps.rate_hz;
-  const Eigen::Vector3d& lever_arm = config.extrinsics.gnss_lever_arm_m;
+  std::vector<GnssEpochRecord> epochs;
+  GnssStream(config.gps, origin, start_unix, seed, config.extrinsics.gnss_lever_arm_m)
+      .EmitUntil(truth, true, world, &epochs);
   FixErrorStats fix_errors;
-  for (double t = gps.NextEpochTime(truth.min_time()); t <= truth.max_time();
-       t = gps.NextEpochTime(t + 0.5 * gps_period)) {
-    ThrowIfStopRequested();
-    const Se3Spline::Kinematics k = truth.Evaluate(t);
-    const Eigen::Vector3d antenna = k.T_world_body * lever_arm;
-    const Eigen::Vector3d antenna_velocity =
-        k.v_world + k.T_world_body.rotation() * k.omega_body.cross(lever_arm);
-    const GpsEpoch epoch = gps.Measure(t, antenna, antenna_velocity, world);
-    out.nmea.push_back(EncodeNmea(epoch, start_unix + t));
+  for (GnssEpochRecord& epoch : epochs) {
+    out.nmea.push_back(std::move(epoch.sentences));
     if (epoch.valid) {
       fix_errors.Add(epoch.antenna_fix_enu, epoch.antenna_true_enu);
     } else {
@@ -175,24 +117,6 @@ DriveRecord DriveAndSense(const Scene& scene, const SimulationRequest& request,
   r.reference = ReferenceIns(*r.truth, request.config.reference, request.seed);
   r.wall_samples_s = Seconds(samples_begin, Clock::now());
   return r;
-}
-
-YAML::Node Vec(const Eigen::Vector3d& v) {
-  YAML::Node n(YAML::NodeType::Sequence);
-  for (int i = 0; i < 3; ++i) n.push_back(v[i]);
-  n.SetStyle(YAML::EmitterStyle::Flow);
-  return n;
-}
-
-YAML::Node PoseNode(const Eigen::Isometry3d& T) {
-  YAML::Node n;
-  n["translation"] = Vec(T.translation());
-  const Eigen::Quaterniond q(T.rotation());
-  YAML::Node qn(YAML::NodeType::Sequence);
-  for (double c : {q.x(), q.y(), q.z(), q.w()}) qn.push_back(c);
-  qn.SetStyle(YAML::EmitterStyle::Flow);
-  n["quaternion_xyzw"] = qn;
-  return n;
 }
 
 // What the stages of one simulation share: the request and the world they simulate in.
@@ -309,52 +233,6 @@ void RenderPictures(const SimulationSetup& s, const Trajectory& truth_samples,
   }
 }
 
-// meta.yaml: what was written, and how.
-YAML::Node Meta(const SimulationSetup& s, const SimulationSummary& summary,
-                const YAML::Node& device_streams) {
-  const SimConfig& config = s.request.config;
-  YAML::Node meta;
-  meta["format"] = "galio-dataset-1";
-  meta["scene"] = s.scene.name;
-  meta["seed"] = s.request.seed;
-  meta["start_time_utc"] = config.start_time_utc;
-  meta["duration_s"] = summary.simulated_s;
-  meta["route_length_m"] = summary.route_length_m;
-  meta["gravity_mps2"] = kWorldGravity;
-  meta["origin"]["latitude"] = s.scene.origin.latitude;
-  meta["origin"]["longitude"] = s.scene.origin.longitude;
-  meta["origin"]["altitude"] = s.scene.origin.altitude;
-  meta["frames"]["world"] = "local ENU at origin (x east, y north, z up) [m]";
-  meta["frames"]["body"] = "IMU frame (x forward, y left, z up); ground_truth.tum is its pose";
-  meta["frames"]["lidar"] = "VLP-16 frame (x forward, y left, z up)";
-  meta["rates_hz"]["imu"] = config.imu.rate_hz;
-  meta["rates_hz"]["lidar"] = 1.0 / s.lidar.period_s();
-  meta["rates_hz"]["gnss"] = config.gps.rate_hz;
-  meta["rates_hz"]["ground_truth"] = config.ground_truth_rate_hz;
-  meta["rates_hz"]["reference_ins"] = config.reference.rate_hz;
-  meta["extrinsics"]["T_imu_lidar"] = PoseNode(s.T_imu_lidar);
-  meta["extrinsics"]["gnss_lever_arm_m"] = Vec(config.extrinsics.gnss_lever_arm_m);
-  if (s.request.device_streams) meta["device_streams"] = device_streams;
-  meta["counts"]["revolutions"] = summary.revolutions;
-  meta["counts"]["points"] = summary.points;
-  meta["counts"]["imu_samples"] = summary.imu_samples;
-  meta["counts"]["gnss_epochs"] = summary.gnss_epochs;
-  meta["counts"]["gnss_invalid"] = summary.gnss_invalid;
-  if (summary.gnss_error.fixes > 0) {
-    // What the fixes' error was, horizontally against the true antenna (fix_error_stats.h).
-    YAML::Node e = meta["gnss_error_m"];
-    e["cep"] = summary.gnss_error.cep_m;
-    e["p95"] = summary.gnss_error.p95_m;
-    e["max"] = summary.gnss_error.max_m;
-    e["offset_east"] = summary.gnss_error.offset_en_m.x();
-    e["offset_north"] = summary.gnss_error.offset_en_m.y();
-    e["offset"] = summary.gnss_error.offset_en_m.norm();
-  }
-  SimConfig copy = config;
-  meta["config"] = ParamsToYaml(ParamSet::Of(&copy));
-  return meta;
-}
-
 }  // namespace
 
 Eigen::Isometry3d ExtrinsicsConfig::T_imu_lidar() const {
@@ -433,7 +311,9 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   summary.wall_render_s = record.wall_samples_s + Seconds(t_written, Clock::now());
 
   // 6. meta.yaml last: it describes what was written.
-  writer.WriteMeta(Meta(setup, summary, device_streams));
+  writer.WriteMeta(DatasetMeta({scene, config, request.seed, lidar.period_s(), T_imu_lidar,
+                                request.device_streams, device_streams},
+                               summary));
   if (pcap) pcap->Close();
   ThrowIfStopRequested();  // the last moment the dataset can still be left unwritten
   writer.Commit();

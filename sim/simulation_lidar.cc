@@ -96,10 +96,11 @@ class ScanRing {
 }  // namespace
 
 void ScanRevolution(const TruthFeed& feed, int k, const Vlp16Model& lidar,
-                    const Eigen::Isometry3d& T_imu_lidar, const RayQuery& world, LidarScan* scan) {
+                    const Eigen::Isometry3d& T_imu_lidar, const RayQuery& world, LidarScan* scan,
+                    int threads) {
   const Se3Spline truth = feed.RevolutionTruth(k);
   const auto T_world_lidar = [&](double t) { return truth.Pose(t) * T_imu_lidar; };
-  lidar.Scan(k, feed.RevolutionStart(k), T_world_lidar, world, 1, scan);
+  lidar.Scan(k, feed.RevolutionStart(k), T_world_lidar, world, threads, scan);
 }
 
 LidarStageResult RunLidarStage(TruthFeed& feed, const Vlp16Model& lidar,

@@ -22,9 +22,11 @@ struct LidarStageResult {
   int64_t points = 0;
 };
 
-// Revolution k of the feed (WaitFor(k) must have returned true), into *scan.
+// Revolution k of the feed (WaitFor(k) must have returned true), into *scan, ray-cast on
+// `threads` threads (the scan does not depend on how many).
 void ScanRevolution(const TruthFeed& feed, int k, const Vlp16Model& lidar,
-                    const Eigen::Isometry3d& T_imu_lidar, const RayQuery& world, LidarScan* scan);
+                    const Eigen::Isometry3d& T_imu_lidar, const RayQuery& world, LidarScan* scan,
+                    int threads = 1);
 
 // Simulates revolutions 0, 1, ... until the feed has no more. `write(k, scan)` runs on the
 // calling thread, in order; `written(k)` (may be empty) after it. With threads > 1 that many

@@ -64,6 +64,13 @@ bool TruthFeed::WaitFor(int k) {
   return covered() || k < RevolutionsOf(poses_.size());
 }
 
+bool TruthFeed::Ready(int k) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  if (failed_ || poses_.empty()) return false;
+  return LastControl(k) < static_cast<int>(poses_.size()) ||
+         (closed_ && k < RevolutionsOf(poses_.size()));
+}
+
 Se3Spline TruthFeed::RevolutionTruth(int k) const {
   const std::lock_guard<std::mutex> lock(mutex_);
   const int first = FirstControl(k);

@@ -34,6 +34,9 @@ class TruthFeed {
   // (true), or the feed is closed without revolution k (false). Revolution k exists when the
   // truth spline over all poses reaches its end: k < floor((max_time - first_start) / period).
   bool WaitFor(int k);
+  // Whether WaitFor(k) would return at once with true: the poses around revolution k are
+  // there, or the feed is closed complete with revolution k in it. Never blocks.
+  bool Ready(int k) const;
   // The spline for revolution k, once WaitFor(k) returned true: it contains the revolution with
   // at least a knot to spare at either end, and agrees with the full truth spline there up to
   // rounding (its time origin is a later knot).

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/pose_recorder.h"
+
 namespace galio {
 namespace {
 
@@ -38,16 +40,6 @@ double CruiseSpeed(const Scene& scene, const VehicleConfig& config) {
   const double kmh = config.speed_kmh > 0 ? config.speed_kmh : scene.route.speed_kmh;
   if (!(kmh > 0)) throw std::runtime_error("route speed must be > 0 km/h");
   return kmh / 3.6;
-}
-
-Eigen::Isometry3d Interpolate(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b, double f) {
-  Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.translation() = (1 - f) * a.translation() + f * b.translation();
-  out.linear() = Eigen::Quaterniond(a.linear())
-                     .slerp(f, Eigen::Quaterniond(b.linear()))
-                     .normalized()
-                     .toRotationMatrix();
-  return out;
 }
 
 }  // namespace
@@ -83,6 +75,8 @@ VehicleSim::VehicleSim(const Scene& scene, const VehicleConfig& config)
   const Eigen::Vector2d d = w[1] - w[0];
   world_->PlaceCar(w[0], std::atan2(d.y(), d.x()), config.start_clearance_m);
   world_->data()->time = 0;
+  time_limit_s_ = config.static_start_s + config.stop_at_end_s + 60.0 +
+                  2.0 * route_length_m() / CruiseSpeed(scene, config);
   last_xy_ = T_world_body().translation().head<2>();
 }
 
@@ -162,33 +156,22 @@ std::vector<StampedPose> DriveRoute(const Scene& scene, const VehicleConfig& con
                                     double duration_s, double record_dt_s,
                                     const std::function<void(double fraction)>& progress,
                                     const std::function<void(const StampedPose&)>& on_pose) {
-  if (!(record_dt_s > 0)) throw std::runtime_error("record_dt_s must be > 0");
   VehicleSim sim(scene, config);
-  const double cruise = CruiseSpeed(scene, config);
-  // Generous bound on the drive: half the cruise speed on average, plus the standing phases.
-  const double time_limit = duration_s > 0 ? duration_s
-                                           : config.static_start_s + config.stop_at_end_s + 60.0 +
-                                                 2.0 * sim.route_length_m() / cruise;
-  const double t_first = -2.0 * record_dt_s;
+  const double time_limit = duration_s > 0 ? duration_s : sim.time_limit_s();
   std::vector<StampedPose> poses;
-  poses.reserve(static_cast<size_t>((time_limit - t_first) / record_dt_s) + 2);
+  poses.reserve(static_cast<size_t>((time_limit + 2.0 * record_dt_s) / record_dt_s) + 2);
 
   RouteProximity near_route(scene.route);
-  double t_prev = sim.time();
-  Eigen::Isometry3d T_prev = sim.T_world_body();
+  PoseRecorder recorder(record_dt_s, sim.time(), sim.T_world_body());
+  const double t_stop = duration_s > 0 ? duration_s : 1e300;
   double reported = -1;
   while (sim.Step()) {
     const double t = sim.time();
     const Eigen::Isometry3d T = sim.T_world_body();
-    for (;;) {
-      const double t_next = t_first + static_cast<double>(poses.size()) * record_dt_s;
-      if (t_next > t + 1e-12 || (duration_s > 0 && t_next > duration_s + 1e-12)) break;
-      const double f = t > t_prev ? std::clamp((t_next - t_prev) / (t - t_prev), 0.0, 1.0) : 1.0;
-      poses.push_back({t_next, Interpolate(T_prev, T, f)});
-      if (on_pose) on_pose(poses.back());
-    }
-    t_prev = t;
-    T_prev = T;
+    recorder.Step(t, T, t_stop, [&](const StampedPose& p) {
+      poses.push_back(p);
+      if (on_pose) on_pose(p);
+    });
 
     if (duration_s > 0 && t >= duration_s) break;
     if (t > time_limit) {

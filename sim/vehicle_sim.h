@@ -63,6 +63,9 @@ class VehicleSim {
   double speed_mps() const;                          // forward speed (odometer) [m/s]
   double distance_m() const { return distance_m_; }  // travelled by the body origin [m]
   double route_length_m() const { return follower_.path().length(); }
+  // A generous bound on the time the whole route takes [s]: half the cruise speed on average,
+  // plus the standing phases. A drive still going at that time is stuck.
+  double time_limit_s() const { return time_limit_s_; }
 
   void SetPoseSource(PoseSource source) { follower_.SetPoseSource(std::move(source)); }
   const PathFollower& follower() const { return follower_; }
@@ -85,6 +88,7 @@ class VehicleSim {
   Phase phase_ = Phase::kSettle;
   double stopped_since_ = 0;
   double distance_m_ = 0;
+  double time_limit_s_ = 0;
   Eigen::Vector2d last_xy_ = Eigen::Vector2d::Zero();
   int imu_site_ = -1, chassis_body_ = -1;
   int steer_left_ = -1, steer_right_ = -1, drive_left_ = -1, drive_right_ = -1;

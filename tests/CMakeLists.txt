@@ -11,13 +11,13 @@ set(GALIO_PCL_TESTS pcd_io_test map_io_test vlp16_pcl_oracle_test vlp16_pcl_orac
 #                test cannot be missed (CI configures afresh; locally, re-run cmake after adding
 #                one of these to an existing file).
 #   closed_loop  the estimate steers the simulated vehicle (the simulator drives on what the
-#                estimator outputs): list the executable in GALIO_CLOSED_LOOP_TESTS. None yet.
+#                estimator outputs): list the executable in GALIO_CLOSED_LOOP_TESTS.
 #   slow         a test case that would be `unit` but takes over 5 s in a full `ctest -j2` run
 #                on the 2-core machine: listed by name in GALIO_SLOW_TESTS. Over 10 s would
 #                have left 159 s of unit tests (80 s of wall time at -j2) on a busy machine;
 #                over 5 s leaves 73 s, and `ctest -L unit -j2` takes 11 s on a quiet one.
 #   unit         everything else: the default.
-set(GALIO_CLOSED_LOOP_TESTS)
+set(GALIO_CLOSED_LOOP_TESTS closed_loop_test)
 # Measured in a full `ctest -j2 --timeout 300` of the tree before issue 15, on the 2-core
 # machine while other builds ran: about three times what the same cases take on a quiet one.
 set(GALIO_SLOW_TESTS
@@ -52,7 +52,7 @@ foreach(src ${GALIO_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE
-    galio_sim galio_report GTest::gmock GTest::gtest_main galio_warnings)
+    galio_closed_loop galio_sim galio_report GTest::gmock GTest::gtest_main galio_warnings)
   target_compile_definitions(${name} PRIVATE
     GALIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GALIO_BINARY="$<TARGET_FILE:galio>")
   if(name IN_LIST GALIO_PCL_TESTS)

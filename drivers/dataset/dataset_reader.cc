@@ -36,37 +36,31 @@ std::string DatasetReader::Path(const std::string& relative) const {
   return (std::filesystem::path(info_.dir) / relative).string();
 }
 
-void DatasetReader::ReadMeta() {
-  const std::string path = Path("meta.yaml");
-  YAML::Node meta;
+DatasetInfo ParseDatasetMeta(const YAML::Node& meta, const std::string& path) {
+  DatasetInfo info;
   try {
-    meta = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    Fail(path, e.what());
-  }
-  try {
-    info_.scene = meta["scene"] ? meta["scene"].as<std::string>() : "";
-    info_.start_time_utc = meta["start_time_utc"] ? meta["start_time_utc"].as<std::string>() : "";
-    if (meta["gravity_mps2"]) info_.gravity_mps2 = meta["gravity_mps2"].as<double>();
-    CheckMetaGravity(path, info_.gravity_mps2);
+    info.scene = meta["scene"] ? meta["scene"].as<std::string>() : "";
+    info.start_time_utc = meta["start_time_utc"] ? meta["start_time_utc"].as<std::string>() : "";
+    if (meta["gravity_mps2"]) info.gravity_mps2 = meta["gravity_mps2"].as<double>();
+    CheckMetaGravity(path, info.gravity_mps2);
     const YAML::Node ext = meta["extrinsics"];
     if (!ext || !ext["T_imu_lidar"]) Fail(path, "no extrinsics.T_imu_lidar");
     const auto t = ext["T_imu_lidar"]["translation"].as<std::vector<double>>();
     const auto q = ext["T_imu_lidar"]["quaternion_xyzw"].as<std::vector<double>>();
     if (t.size() != 3 || q.size() != 4) Fail(path, "extrinsics.T_imu_lidar is malformed");
     CheckMetaImuLidar(path, t, q);
-    info_.T_imu_lidar.linear() =
+    info.T_imu_lidar.linear() =
         Eigen::Quaterniond(q[3], q[0], q[1], q[2]).normalized().toRotationMatrix();
-    info_.T_imu_lidar.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
-    if (!info_.T_imu_lidar.translation().allFinite()) {
+    info.T_imu_lidar.translation() = Eigen::Vector3d(t[0], t[1], t[2]);
+    if (!info.T_imu_lidar.translation().allFinite()) {
       Fail(path, "extrinsics.T_imu_lidar.translation is not 3 finite numbers");
     }
     if (ext["gnss_lever_arm_m"]) {
       const auto l = ext["gnss_lever_arm_m"].as<std::vector<double>>();
       if (l.size() != 3) Fail(path, "extrinsics.gnss_lever_arm_m is not 3 numbers");
       CheckMetaFinite(path, "extrinsics.gnss_lever_arm_m", l);
-      info_.gnss_lever_arm_m = Eigen::Vector3d(l[0], l[1], l[2]);
-      if (!info_.gnss_lever_arm_m.allFinite()) {
+      info.gnss_lever_arm_m = Eigen::Vector3d(l[0], l[1], l[2]);
+      if (!info.gnss_lever_arm_m.allFinite()) {
         Fail(path, "extrinsics.gnss_lever_arm_m is not 3 finite numbers");
       }
     }
@@ -79,11 +73,25 @@ void DatasetReader::ReadMeta() {
       if (std::abs(o.latitude) > 90 || std::abs(o.longitude) > 180) {
         Fail(path, "origin latitude/longitude out of range");
       }
-      info_.origin = o;
+      info.origin = o;
     }
   } catch (const YAML::Exception& e) {
     Fail(path, std::string("malformed: ") + e.what());
   }
+  return info;
+}
+
+void DatasetReader::ReadMeta() {
+  const std::string path = Path("meta.yaml");
+  YAML::Node meta;
+  try {
+    meta = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    Fail(path, e.what());
+  }
+  const std::string dir = info_.dir;
+  info_ = ParseDatasetMeta(meta, path);
+  info_.dir = dir;
 }
 
 void DatasetReader::ReadImu() {

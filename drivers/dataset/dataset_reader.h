@@ -2,6 +2,8 @@
 // up front, LiDAR revolutions one at a time so a long drive never sits in memory whole.
 #pragma once
 
+#include <yaml-cpp/yaml.h>
+
 #include <Eigen/Geometry>
 #include <optional>
 #include <string>
@@ -27,6 +29,10 @@ struct DatasetInfo {
   std::optional<DatasetOrigin> origin;  // absent for recordings without a declared origin
   double gravity_mps2 = kWorldGravity;
 };
+
+// meta.yaml's content (already loaded), checked; `path` names it in messages. Throws
+// ConfigError like DatasetReader. The result's `dir` is empty.
+DatasetInfo ParseDatasetMeta(const YAML::Node& meta, const std::string& path);
 
 class DatasetReader {
  public:
