@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   } catch (const galio::RunInterrupted& e) {
     return Interrupted(e);
+  } catch (const galio::CriteriaFailed& e) {
+    std::fprintf(stderr, "galio: %s\n", e.what());
+    return 3;
   } catch (const galio::InputError& e) {
     std::fprintf(stderr, "galio: error: %s\n", e.what());
     return 2;

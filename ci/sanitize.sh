@@ -57,7 +57,9 @@ build_s=$(elapsed "$start")
 # (20-50 s each), RunCli's two full `galio run`s (17-24 s) and LiveHil's three streamed drives
 # (7-22 s; they stream in real time, so the slower estimator falls behind the stream and the
 # test measures the sanitizer, not galio), and GpsFaultsBlock's two cases on a 111 s drive
-# (three whole-drive runs each, 12-25 s). The CLI tests' error paths and short simulations stay.
+# (three whole-drive runs each, 12-25 s), and the closed-loop scenario suite (scenario.*: 15
+# drives of 45 s to 5 min, 128 s in Release; the closed-loop code runs in closed_loop_test's
+# short drives here). The CLI tests' error paths and short simulations stay.
 # Also left out: the tests that read a capture with PCL's VLPGrabber (the oracle, not
 # galio): LeakSanitizer reports 2.9 KB in 4 blocks allocated inside libpcap under PCL's reader
 # thread, while galio's own pcap reader and writer tests pass with leak checking on; a libpcap
@@ -70,7 +72,7 @@ if [ "$#" -eq 0 ] && [ "${SANITIZE_ALL:-0}" = 1 ]; then
   set -- -E "^($oracle)"
   timeout=1500
 elif [ "$#" -eq 0 ]; then
-  set -- -LE slow -E "^(OdometryBlockTest\.|GpsFaultsBlock\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|$oracle)"
+  set -- -LE slow -E "^(OdometryBlockTest\.|GpsFaultsBlock\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|scenario\.|$oracle)"
 fi
 
 start=$(date +%s.%N)

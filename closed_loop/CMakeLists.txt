@@ -3,4 +3,5 @@
 file(GLOB GALIO_CLOSED_LOOP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 add_library(galio_closed_loop ${GALIO_CLOSED_LOOP_SOURCES})
 target_include_directories(galio_closed_loop PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(galio_closed_loop PUBLIC galio_sim galio_pipeline PRIVATE galio_warnings)
+target_link_libraries(galio_closed_loop PUBLIC galio_sim galio_pipeline galio_evaluation galio_report
+  PRIVATE galio_warnings)

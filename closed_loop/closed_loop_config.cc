@@ -28,8 +28,8 @@ void CheckDriveConfig(const DriveConfig& c) {
   }
   // A revolution needs three knots after its end, and its estimate the GNSS velocity up to
   // velocity_max_offset_s after it and the IMU sample past its end.
-  const double scan_reach = c.estimator.velocity_max_offset_s + 3 * kTruthKnotSpacing + step +
-                            1.0 / c.sim.imu.rate_hz;
+  const double scan_reach =
+      c.estimator.velocity_max_offset_s + 3 * kTruthKnotSpacing + step + 1.0 / c.sim.imu.rate_hz;
   if (loop.processing_s < scan_reach) {
     throw ConfigError("closed_loop.processing_s = " + Seconds(loop.processing_s) +
                       " is shorter than what a revolution's estimate waits for (" +

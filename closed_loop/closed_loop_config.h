@@ -29,10 +29,11 @@ struct ClosedLoopConfig {
   // Safe stop: the car brakes to a stop when the newest estimate is older than this (IMU-only
   // dead reckoning, e.g. through a LiDAR blackout) ...
   double max_estimate_age_s = 3.0;  // [s]
-  // ... or when so many revolutions in a row could not be registered (the estimator is lost).
+  // ... or when so many revolutions in a row could not be registered (the estimator is lost;
+  // 3 s of dead reckoning on the IMU, which the window bridges: a featureless quay).
   // (Not the registration's weakest sigma: it is infinite on every featureless stretch, which
   // the window bridges with the IMU.)
-  int max_failed_revolutions = 10;
+  int max_failed_revolutions = 30;
   // After a safe stop the drive ends once the car has stood still this long.
   double stop_hold_s = 2.0;  // [s]
   // Added to the estimate in the route frame before the controller sees it (tests of the

@@ -1,24 +1,31 @@
 #include "closed_loop/closed_loop_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <stdexcept>
 #include <utility>
 
 #include "apps/run_pipeline.h"
+#include "closed_loop/clearance.h"
 #include "closed_loop/drive_outputs.h"
+#include "closed_loop/drive_report.h"
 #include "closed_loop/epoch_fixes.h"
 #include "closed_loop/estimator_feed.h"
 #include "closed_loop/localization_output.h"
 #include "closed_loop/recorded_form.h"
 #include "closed_loop/track_measures.h"
+#include "closed_loop/verdict.h"
 #include "common/local_enu.h"
 #include "common/stop_request.h"
 #include "common/stopwatch.h"
+#include "common/units.h"
 #include "drivers/files/staged_directory.h"
 #include "drivers/files/tum_io.h"
+#include "evaluation/trajectory_metrics.h"
 #include "sensor_models/gnss/utc_time.h"
 #include "sim/dataset_meta.h"
 #include "sim/drive_recorder.h"
@@ -31,8 +38,8 @@ namespace {
 
 // The scene and what is built from it once, for the whole drive.
 struct World {
-  World(const std::string& name, uint64_t seed)
-      : scene(LoadScene(name, seed)),
+  explicit World(const DriveRequest& r)
+      : scene(r.scenario ? ScenarioScene(*r.scenario) : LoadScene(r.scene, r.seed)),
         caster(scene),
         origin(scene.origin.latitude, scene.origin.longitude, scene.origin.altitude) {}
   Scene scene;
@@ -40,12 +47,90 @@ struct World {
   LocalEnu origin;
 };
 
+// The LiDAR-IMU extrinsic the estimator is given: the true one, or wrong as the scenario says.
+Eigen::Isometry3d GivenExtrinsic(const DriveRequest& r) {
+  Eigen::Isometry3d T = r.config.sim.extrinsics.T_imu_lidar();
+  if (r.extrinsic_error) {
+    const ExtrinsicError& e = *r.extrinsic_error;
+    T.linear() =
+        Eigen::AngleAxisd(DegToRad(e.rotation_deg), e.axis).toRotationMatrix() * T.linear();
+    T.translation() += e.lever_m;
+  }
+  return T;
+}
+
 // The estimator's inputs as `galio estimate` derives them from the drive's recording.
 DatasetInfo RecordedInfo(const World& world, const DriveRequest& r) {
   const Vlp16Model lidar(r.config.sim.lidar, r.seed);
-  return AsRecorded(DatasetMeta({world.scene, r.config.sim, r.seed, lidar.period_s(),
-                                 r.config.sim.extrinsics.T_imu_lidar(), false, {}},
-                                SimulationSummary()));
+  return AsRecorded(DatasetMeta(
+      {world.scene, r.config.sim, r.seed, lidar.period_s(), GivenExtrinsic(r), false, {}},
+      SimulationSummary()));
+}
+
+// The event kinds a device fault shows as when the estimator notices it; none for the faults
+// it is meant to ride through without a word (lost packets, a bias step).
+std::vector<std::string> ExpectedEvents(DeviceFaultKind kind) {
+  switch (kind) {
+    case DeviceFaultKind::kGpsOutage:
+    case DeviceFaultKind::kGpsNoFix:
+      return {"gps_outage"};
+    case DeviceFaultKind::kGpsJump:
+    case DeviceFaultKind::kGpsRamp:
+      return {"gps_wrong", "gps_rejected"};
+    case DeviceFaultKind::kLidarBlackout:
+      return {"lidar_gap"};
+    case DeviceFaultKind::kImuGap:
+      return {"imu_gap"};
+    default:
+      return {};
+  }
+}
+
+// The online estimate against the truth (`galio evaluate`'s figures).
+void EstimateErrors(const Trajectory& truth, const Trajectory& online, DriveSummary* s) {
+  s->ape_enu_mean_m = s->ape_enu_max_m = s->ape_se3_mean_m = s->ape_se3_max_m = s->rpe_100m_pct =
+      std::numeric_limits<double>::quiet_NaN();
+  if (online.size() < 3) return;
+  EvaluationConfig c;
+  try {
+    c.alignment = AlignmentMode::kNone;
+    const EvaluationResult enu = EvaluateTrajectory(truth, online, c);
+    s->ape_enu_mean_m = enu.position_error_m.mean;
+    s->ape_enu_max_m = enu.position_error_m.max;
+    c.alignment = AlignmentMode::kSe3;
+    const EvaluationResult se3 = EvaluateTrajectory(truth, online, c);
+    s->ape_se3_mean_m = se3.position_error_m.mean;
+    s->ape_se3_max_m = se3.position_error_m.max;
+    if (!se3.segments.empty() && se3.segments.front().segments > 0) {
+      s->rpe_100m_pct = se3.segments.front().translation_pct;
+    }
+  } catch (const std::runtime_error&) {
+    // Too little overlap to measure: left NaN.
+  }
+}
+
+std::vector<FaultReport> ReportFaults(const std::vector<DeviceFault>& faults,
+                                      const std::vector<RunEvent>& events) {
+  std::vector<FaultReport> out;
+  for (const DeviceFault& f : faults) {
+    FaultReport r;
+    r.fault = f;
+    const std::vector<std::string> kinds = ExpectedEvents(f.kind);
+    r.expects_event = !kinds.empty();
+    for (const RunEvent& e : events) {
+      if (std::find(kinds.begin(), kinds.end(), e.kind) == kinds.end()) continue;
+      // Overlapping the fault, or reported up to 10 s after it.
+      if (e.t_s + e.duration_s < f.t0_s || e.t_s > f.t0_s + f.duration_s + 10.0) continue;
+      r.detected = true;
+      r.reported_t = e.t_s;
+      r.kind = e.kind;
+      r.action = e.action;
+      r.detail = e.detail;
+      break;
+    }
+    out.push_back(r);
+  }
+  return out;
 }
 
 PipelineOptions DrivePipelineOptions(const DriveRequest& r, const DatasetInfo& info) {
@@ -74,13 +159,17 @@ class ClosedLoop {
         feed_(&pipeline_, r.config.estimator),
         output_(r.config.estimator.imu),
         track_(session_.vehicle().follower().path(), session_.vehicle().follower().geometry()),
-        log_(run.Path("controller.csv")) {
+        clearance_(world.scene, session_.vehicle()),
+        log_(run.Path("controller.csv")),
+        faults_(r.faults, r.seed) {
     if (!r.record_dir.empty()) recorder_.emplace(r.record_dir, r.overwrite);
+    session_.SetFaults(&faults_);
     session_.SetPoseSource([this](double t) { return ControllerPose(t); });
   }
 
   void Drive(const DriveProgressFn& progress);
   DriveSummary Finish(const StagedDirectory& run);
+  const DriveTraces& traces() const { return traces_; }
 
  private:
   std::optional<Eigen::Isometry3d> ControllerPose(double t);
@@ -102,7 +191,10 @@ class ClosedLoop {
   EstimatorFeed feed_;
   LocalizationOutput output_;
   TrackMeasures track_;
+  Clearance clearance_;
   ControllerLog log_;
+  DeviceFaults faults_;
+  DriveTraces traces_;
   std::optional<DriveRecorder> recorder_;
 
   int next_revolution_ = 0;
@@ -113,6 +205,7 @@ class ClosedLoop {
   std::optional<double> anchor_t_;
   std::optional<Eigen::Isometry3d> odometry_anchor_, T_world_route_;
   double next_measure_t_ = 0;
+  int measures_ = 0, logged_ = 0;
   std::optional<double> safe_stop_t_;
   std::string safe_stop_reason_;
   double standing_since_ = 0;
@@ -144,7 +237,8 @@ std::optional<Eigen::Isometry3d> ClosedLoop::ControllerPose(double t) {
       safe_stop_t_ = t;
       safe_stop_reason_ = lost;
       standing_since_ = t;
-      if (!r_.quiet) std::fprintf(stderr, "\ndrive: safe stop at t = %.2f s: %s\n", t, lost.c_str());
+      if (!r_.quiet)
+        std::fprintf(stderr, "\ndrive: safe stop at t = %.2f s: %s\n", t, lost.c_str());
     }
   }
   if (s && T_world_route_) {
@@ -153,6 +247,10 @@ std::optional<Eigen::Isometry3d> ClosedLoop::ControllerPose(double t) {
     const Eigen::Isometry3d T_route_true = T_world_route_->inverse() * session_.truth().Pose(s->t);
     log_.Add(t, *s, T_route_est, T_route_true, T_world_route_->inverse() * T_world_true,
              safe_stop_t_.has_value());
+    traces_.t_localization.push_back(s->t);
+    traces_.localization_m.push_back(log_.last_error_m());
+    if (logged_++ % 10 == 0)
+      traces_.estimate.push_back((*T_world_route_ * T_route_est).translation());
     if (!safe_stop_t_ && loop_.pose != SteeringPose::kTruth) return *T_world_route_ * T_route_est;
   }
   if (safe_stop_t_) return std::nullopt;
@@ -180,7 +278,11 @@ void ClosedLoop::EstimateDue(bool drain) {
       // Due once the revolution has ended and its processing time has passed.
       if (!drain && session_.time() < session_.RevolutionStart(k + 1) + loop_.processing_s) return;
       pending_scan_.emplace();
-      session_.Scan(k, r_.threads, &*pending_scan_);
+      if (!session_.Scan(k, r_.threads, &*pending_scan_)) {
+        pending_scan_.reset();  // the sensor sent nothing of it: neither recorded nor estimated
+        ++next_revolution_;
+        continue;
+      }
     }
     // After an IMU gap the revolution waits for the sample past its end, as estimate's does.
     if (!drain && !feed_.HasImuPast(pending_scan_->t_end)) return;
@@ -228,8 +330,15 @@ void ClosedLoop::Measure() {
   const double t = session_.time();
   if (t < next_measure_t_) return;
   next_measure_t_ = t + 0.01 - 1e-9;
+  const Eigen::Isometry3d T = session_.vehicle().T_world_body();
   if (session_.vehicle().phase() == VehicleSim::Phase::kDrive) {
-    track_.Add(session_.vehicle().T_world_body());
+    traces_.t_track.push_back(t);
+    traces_.cross_track_m.push_back(track_.Add(T));
+  }
+  if (t >= 0) clearance_.Add(t, T);
+  if (t >= 0 && ++measures_ % 10 == 0) {  // every 0.1 s for the path figure
+    traces_.t_truth.push_back(t);
+    traces_.truth.push_back(T.translation());
   }
 }
 
@@ -289,10 +398,34 @@ DriveSummary ClosedLoop::Finish(const StagedDirectory& run) {
   s.median_ms = p.median_ms;
   s.p99_ms = p.p99_ms;
   s.gps_aligned = p.gps_aligned;
+  s.clearance_min_m = clearance_.min_m();
+  s.clearance_t = clearance_.closest_t();
+  s.closest_obstacle = clearance_.closest();
+  s.collision = clearance_.collided();
+  s.events = p.events;
+  // Each fix the graph rejected, as an event of its own for the faults' detection (a short
+  // jump is rejected fix by fix without the GPS being judged wrong as a whole).
+  std::vector<RunEvent> seen = p.events;
+  for (const FixRecord& f : pipeline_.graph().fixes()) {
+    if (f.verdict != FixVerdict::kRejected) continue;
+    char detail[96];
+    std::snprintf(detail, sizeof(detail), "the fix at %.1f s (gate statistic %.0f)",
+                  f.measurement.t, f.chi2);
+    seen.push_back({f.measurement.t, 0.0, "gps_rejected", "rejected", detail});
+  }
+  std::stable_sort(seen.begin(), seen.end(),
+                   [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
+  s.faults = ReportFaults(faults_.faults(), seen);
   log_.Close();
-  WriteTum(run.Path("truth.tum"), SampleTruth(session_.truth(), r_.config.sim.ground_truth_rate_hz));
+  const Trajectory truth = SampleTruth(session_.truth(), r_.config.sim.ground_truth_rate_hz);
+  WriteTum(run.Path("truth.tum"), truth);
+  EstimateErrors(truth, ReadTum(run.Path("trajectory_online.tum")), &s);
+  for (double d = 0; d <= track_.path_length_m(); d += 1.0) {
+    const Eigen::Vector2d p = session_.vehicle().follower().path().At(d).p;
+    traces_.route.emplace_back(p.x(), p.y(), 0.0);
+  }
   if (recorder_) {
-    recorder_->Finish(session_, world_.scene, r_.config.sim, r_.seed,
+    recorder_->Finish(session_, world_.scene, r_.config.sim, r_.seed, GivenExtrinsic(r_),
                       ClosedLoopMetaSection(r_.config.closed_loop));
   }
   return s;
@@ -300,17 +433,43 @@ DriveSummary ClosedLoop::Finish(const StagedDirectory& run) {
 
 }  // namespace
 
+DriveRequest ScenarioRequest(const Scenario& s) {
+  DriveRequest r;
+  r.scene = s.scene;
+  r.seed = s.seed;
+  r.duration_s = s.duration_s;
+  r.write_map = false;
+  r.scenario = &s;
+  r.faults = s.faults;
+  r.extrinsic_error = s.extrinsic_error;
+  ParamSet params = ParamSet::Of(&r.config);
+  for (const std::string& set : s.sets) params.SetAssignment(set);
+  return r;
+}
+
 DriveSummary RunClosedLoop(const DriveRequest& request, const DriveProgressFn& progress) {
   const auto wall_start = WallClock::now();
   CheckDriveConfig(request.config);
   if (request.out_dir.empty()) throw ConfigError("--out RUN is required");
   StagedDirectory run(request.out_dir, request.overwrite);
-  const World world(request.scene, request.seed);
+  const World world(request);
   auto loop = std::make_unique<ClosedLoop>(request, world, run);
   loop->Drive(progress);
   DriveSummary summary = loop->Finish(run);
   summary.wall_s = SecondsSince(wall_start);
+  std::vector<Criterion> criteria;
+  if (request.scenario) {
+    criteria = Judge(request.scenario->pass, summary);
+    summary.passed = AllPass(criteria);
+    for (const Criterion& c : criteria) {
+      if (!c.pass)
+        summary.failed_criteria.push_back(c.name + ": " + c.measured + " (" + c.expected + ")");
+    }
+    WriteVerdictJson(run.Path("verdict.json"), *request.scenario, summary, criteria);
+  }
   WriteDriveJson(run.Path("drive.json"), request, summary);
+  WriteDriveReport(run.Path(""), request, summary, loop->traces(),
+                   request.scenario ? &criteria : nullptr);
   ThrowIfStopRequested();  // the last moment the run can still leave nothing behind
   run.Commit();
   return summary;

@@ -18,9 +18,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "closed_loop/closed_loop_config.h"
+#include "closed_loop/scenario.h"
+#include "common/run_events.h"
 
 namespace galio {
 
@@ -35,6 +39,21 @@ struct DriveRequest {
   bool write_map = true;
   bool quiet = false;
   int threads = 1;  // ray-casting threads (the drive does not depend on it)
+  // From a scenario: its traffic and laps (nullptr: the scene as it is), the devices' faults,
+  // and the wrong extrinsic the estimator is given.
+  const Scenario* scenario = nullptr;
+  std::vector<DeviceFault> faults;
+  std::optional<ExtrinsicError> extrinsic_error;
+};
+
+// One device fault and what the estimator reported of it: the first of its events (the kinds
+// that fault causes, events.csv) from its start to 10 s after its end.
+struct FaultReport {
+  DeviceFault fault;
+  bool expects_event = false;  // the estimator is meant to report this kind of fault
+  bool detected = false;
+  double reported_t = 0;  // [s] the event's time
+  std::string kind, action, detail;
 };
 
 struct DriveSummary {
@@ -51,9 +70,27 @@ struct DriveSummary {
   int revolutions = 0, skipped_revolutions = 0;
   double median_ms = 0, p99_ms = 0;  // the estimator per revolution (wall clock)
   bool gps_aligned = false;
+  // The closest approach to an obstacle [m] (<= 0: a collision), which and when.
+  double clearance_min_m = 0, clearance_t = 0;
+  std::string closest_obstacle;
+  bool collision = false;
+  std::vector<FaultReport> faults;
+  std::vector<RunEvent> events;  // all the run's (events.csv)
+  // The estimate (trajectory_online.tum) against the truth: in ENU as it is, SE(3)-aligned,
+  // and its relative error over 100 m [m, %]; NaN where the drive was too short.
+  double ape_enu_mean_m = 0, ape_enu_max_m = 0, ape_se3_mean_m = 0, ape_se3_max_m = 0;
+  double rpe_100m_pct = 0;
+  // A scenario's verdict: every criterion met (true without a scenario).
+  bool passed = true;
+  std::vector<std::string> failed_criteria;  // "name: measured (expected)"
 };
 
 using DriveProgressFn = std::function<void(double fraction)>;
+
+// The drive a scenario describes (`scenario` must outlive it): its scene, seed, duration,
+// traffic, laps, faults and parameters, without the map (a scenario judges the drive).
+// Throws ConfigError for a parameter that does not apply.
+DriveRequest ScenarioRequest(const Scenario& scenario);
 
 // Throws ConfigError for a bad request (exit 2), std::runtime_error for a failure of the
 // simulation or the estimator; then nothing is left under out_dir or record_dir.

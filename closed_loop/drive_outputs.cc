@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "common/units.h"
+#include "report/json_text.h"
 
 namespace galio {
 namespace {
@@ -24,24 +25,6 @@ const char* PoseName(SteeringPose p) {
       return "truth";
   }
   return "?";
-}
-
-// A JSON string literal of plain text (quotes, backslashes and control characters escaped).
-std::string JsonString(const std::string& text) {
-  std::string out = "\"";
-  for (const char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char esc[8];
-      std::snprintf(esc, sizeof(esc), "\\u%04x", c);
-      out += esc;
-    } else {
-      out += c;
-    }
-  }
-  return out + "\"";
 }
 
 }  // namespace
@@ -67,6 +50,7 @@ void ControllerLog::Add(double t, const LocalizationSample& s, const Eigen::Isom
   ++rows_;
   sum_error_m_ += error;
   max_error_m_ = std::max(max_error_m_, error);
+  last_error_m_ = error;
   const Eigen::Vector3d n = T_route_true_now.translation();
   std::fprintf(file_, "%.3f,%.4f,%.4f,%.4f,%.3f,%.4f,%.4f,%.3f,%.4f,%.4f,%.4f,%.3f,%s,%d,%d\n", t,
                s.t, e.x(), e.y(), YawDeg(T_route_est), g.x(), g.y(), YawDeg(T_route_true), error,
@@ -99,8 +83,8 @@ void WriteDriveJson(const std::string& path, const DriveRequest& r, const DriveS
                PoseName(c.pose), c.latency_s, c.processing_s);
   std::fprintf(f, "  \"simulated_s\": %.3f,\n  \"wall_s\": %.3f,\n  \"real_time_factor\": %.2f,\n",
                s.simulated_s, s.wall_s, s.wall_s > 0 ? s.simulated_s / s.wall_s : 0.0);
-  std::fprintf(f, "  \"completed\": %s,\n  \"ended_because\": %s,\n", s.completed ? "true" : "false",
-               JsonString(s.ended_because).c_str());
+  std::fprintf(f, "  \"completed\": %s,\n  \"ended_because\": %s,\n",
+               s.completed ? "true" : "false", JsonString(s.ended_because).c_str());
   std::fprintf(f, "  \"safe_stop\": %s,\n  \"safe_stop_t\": %.3f,\n  \"safe_stop_reason\": %s,\n",
                s.safe_stop ? "true" : "false", s.safe_stop_t,
                JsonString(s.safe_stop_reason).c_str());

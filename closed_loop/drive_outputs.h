@@ -35,12 +35,13 @@ class ControllerLog {
   // The output's horizontal error against the truth at its own time [m].
   double mean_error_m() const { return rows_ > 0 ? sum_error_m_ / rows_ : 0.0; }
   double max_error_m() const { return max_error_m_; }
+  double last_error_m() const { return last_error_m_; }
 
  private:
   std::string path_;
   FILE* file_ = nullptr;
   int rows_ = 0;
-  double sum_error_m_ = 0, max_error_m_ = 0;
+  double sum_error_m_ = 0, max_error_m_ = 0, last_error_m_ = 0;
 };
 
 YAML::Node ClosedLoopMetaSection(const ClosedLoopConfig& config);

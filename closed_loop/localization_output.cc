@@ -8,8 +8,8 @@ namespace galio {
 Eigen::Isometry3d Levelled(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.rotation();
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() = Eigen::AngleAxisd(std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ())
-                     .toRotationMatrix();
+  out.linear() =
+      Eigen::AngleAxisd(std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   out.translation() = T.translation();
   return out;
 }

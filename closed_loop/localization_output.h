@@ -48,7 +48,7 @@ class LocalizationOutput {
  private:
   struct Published {
     double t_ready = 0;
-    NavState state;                                            // odometry frame, at e.t
+    NavState state;                                                  // odometry frame, at e.t
     Eigen::Isometry3d T_route_odom = Eigen::Isometry3d::Identity();  // lev(A)^-1 T_out state^-1
     EstimatorStatus status = EstimatorStatus::kInitializing;
     bool gps_aligned = false;
@@ -59,8 +59,8 @@ class LocalizationOutput {
   std::deque<ImuSample> imu_;
   std::deque<Published> published_;  // the one in use first, then those not ready yet
   int failed_in_row_ = 0;
-  bool in_use_ = false;    // published_.front() has been handed out
-  NavState propagated_;    // published_.front() propagated to the last sample handed out
+  bool in_use_ = false;  // published_.front() has been handed out
+  NavState propagated_;  // published_.front() propagated to the last sample handed out
 };
 
 // The yaw-and-position part of a pose (its roll and pitch dropped).

@@ -23,6 +23,7 @@ class TrackMeasures {
   double mean_m() const { return samples_ > 0 ? sum_m_ / samples_ : 0.0; }
   double max_m() const { return max_m_; }
   double progress_m() const { return s_; }
+  double path_length_m() const { return path_.length(); }
   double fraction() const { return path_.length() > 0 ? s_ / path_.length() : 0.0; }
 
  private:

@@ -28,8 +28,9 @@ void DriveRecorder::AddScan(int k, const LidarScan& scan) {
   summary_.points += static_cast<int64_t>(scan.points.size());
 }
 
-void DriveRecorder::Finish(const DriveSession& session, const Scene& scene,
-                           const SimConfig& config, uint64_t seed, const YAML::Node& extra) {
+void DriveRecorder::Finish(const DriveSession& session, const Scene& scene, const SimConfig& config,
+                           uint64_t seed, const Eigen::Isometry3d& T_imu_lidar,
+                           const YAML::Node& extra) {
   const Trajectory& poses = session.poses();
   summary_.simulated_s = session.truth().max_time();
   for (size_t i = 1; i < poses.size(); ++i) {
@@ -40,8 +41,7 @@ void DriveRecorder::Finish(const DriveSession& session, const Scene& scene,
   writer_.WriteGroundTruth(SampleTruth(session.truth(), config.ground_truth_rate_hz));
   writer_.WriteReferenceIns(ReferenceIns(session.truth(), config.reference, seed));
   YAML::Node meta = DatasetMeta(
-      {scene, config, seed, session.lidar().period_s(), session.T_imu_lidar(), false, {}},
-      summary_);
+      {scene, config, seed, session.lidar().period_s(), T_imu_lidar, false, {}}, summary_);
   for (const auto& entry : extra) meta[entry.first.as<std::string>()] = entry.second;
   writer_.WriteMeta(meta);
   writer_.Commit();

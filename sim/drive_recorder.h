@@ -26,9 +26,10 @@ class DriveRecorder {
   // Revolutions in order, k the revolution number.
   void AddScan(int k, const LidarScan& scan);
   // The truth files and meta.yaml (with `extra` merged in under its own keys), then the
-  // dataset moves into place. The session's drive must have ended.
+  // dataset moves into place. The session's drive must have ended. meta.yaml declares
+  // T_imu_lidar (the estimator's to use: the session's own unless a test gives a wrong one).
   void Finish(const DriveSession& session, const Scene& scene, const SimConfig& config,
-              uint64_t seed, const YAML::Node& extra);
+              uint64_t seed, const Eigen::Isometry3d& T_imu_lidar, const YAML::Node& extra);
 
  private:
   DatasetWriter writer_;

@@ -12,6 +12,7 @@ DriveSession::DriveSession(const Scene& scene, const SimConfig& config, uint64_t
                            double duration_s)
     : scene_(scene),
       world_(world),
+      origin_(origin),
       duration_s_(duration_s),
       vehicle_(scene, config.vehicle),
       recorder_(kTruthKnotSpacing, vehicle_.time(), vehicle_.T_world_body()),
@@ -23,11 +24,31 @@ DriveSession::DriveSession(const Scene& scene, const SimConfig& config, uint64_t
       T_imu_lidar_(config.extrinsics.T_imu_lidar()),
       near_route_(scene.route) {}
 
+void DriveSession::SetFaults(const DeviceFaults* faults) {
+  faults_ = faults;
+  if (faults_) {
+    gnss_.SetFault([this](GpsEpoch* epoch) { return faults_->ApplyGnss(origin_, epoch); });
+  } else {
+    gnss_.SetFault({});
+  }
+}
+
+void DriveSession::EmitImu(bool complete, SensorBatch* batch) {
+  const size_t first = batch->imu.size();
+  imu_.EmitUntil(truth_, complete, &batch->imu);
+  if (!faults_) return;
+  size_t kept = first;
+  for (size_t i = first; i < batch->imu.size(); ++i) {
+    if (faults_->ApplyImu(&batch->imu[i])) batch->imu[kept++] = batch->imu[i];
+  }
+  batch->imu.resize(kept);
+}
+
 bool DriveSession::Step(SensorBatch* batch) {
   if (ended_) {
     // The samples at the very end of the truth, once, when the spline is complete.
     if (!emitted_final_) {
-      imu_.EmitUntil(truth_, true, &batch->imu);
+      EmitImu(true, batch);
       gnss_.EmitUntil(truth_, true, world_, &batch->gnss);
       emitted_final_ = true;
     }
@@ -45,7 +66,7 @@ bool DriveSession::Step(SensorBatch* batch) {
     truth_.Push(p.T_world_body);
     feed_.Append(p);
   });
-  imu_.EmitUntil(truth_, false, &batch->imu);
+  EmitImu(false, batch);
   gnss_.EmitUntil(truth_, false, world_, &batch->gnss);
   if (duration_s_ > 0 && t >= duration_s_) {
     Finish("");
@@ -73,8 +94,9 @@ void DriveSession::Finish(const std::string& because) {
   feed_.Close(poses_.size() >= 8);
 }
 
-void DriveSession::Scan(int k, int threads, LidarScan* scan) const {
+bool DriveSession::Scan(int k, int threads, LidarScan* scan) const {
   ScanRevolution(feed_, k, lidar_, T_imu_lidar_, world_, scan, threads);
+  return !faults_ || faults_->ApplyLidar(k, scan);
 }
 
 }  // namespace galio

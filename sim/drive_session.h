@@ -20,6 +20,7 @@
 #include "estimator/spline/se3_spline.h"
 #include "sensor_models/ray_query.h"
 #include "sensor_models/vlp16_model.h"
+#include "sim/device_faults.h"
 #include "sim/path_follower.h"
 #include "sim/pose_recorder.h"
 #include "sim/scene.h"
@@ -47,6 +48,8 @@ class DriveSession {
   // the end of the route. Throws ConfigError for a bad configuration.
   DriveSession(const Scene& scene, const SimConfig& config, uint64_t seed, const RayQuery& world,
                const LocalEnu& origin, double start_unix, double duration_s);
+  // The devices' faults from now on (sim/device_faults.h); `faults` must outlive the session.
+  void SetFaults(const DeviceFaults* faults);
 
   // The pose the car steers on from now on (the truth when empty).
   void SetPoseSource(PoseSource source) { vehicle_.SetPoseSource(std::move(source)); }
@@ -69,8 +72,9 @@ class DriveSession {
   // revolution k inside it.
   bool RevolutionReady(int k) const { return feed_.Ready(k); }
   double RevolutionStart(int k) const { return feed_.RevolutionStart(k); }
-  // Revolution k (RevolutionReady(k)) into *scan, ray-cast on `threads` threads.
-  void Scan(int k, int threads, LidarScan* scan) const;
+  // Revolution k (RevolutionReady(k)) into *scan, ray-cast on `threads` threads, as the
+  // sensor sends it: false when it sends nothing of it (a blackout).
+  bool Scan(int k, int threads, LidarScan* scan) const;
 
   const Se3Spline& truth() const { return truth_; }
   const VehicleSim& vehicle() const { return vehicle_; }
@@ -80,9 +84,12 @@ class DriveSession {
 
  private:
   void Finish(const std::string& because);
+  void EmitImu(bool complete, SensorBatch* batch);
 
   const Scene& scene_;
   const RayQuery& world_;
+  const LocalEnu& origin_;
+  const DeviceFaults* faults_ = nullptr;
   double duration_s_;
   VehicleSim vehicle_;
   PoseRecorder recorder_;

@@ -78,7 +78,8 @@ struct MovingVehicle {
   std::vector<Eigen::Vector2d> path;  // waypoints on the ground [m]
   bool closed = true;                 // loop the path; otherwise drive back and forth
   double speed_mps = 8.0;
-  double start_offset_m = 0;                             // arc length at t = 0
+  double start_offset_m = 0;  // arc length at t = 0
+  double start_time_s = 0;    // > 0: stands at start_offset_m until then, then drives [s]
   Eigen::Vector3d size = Eigen::Vector3d(10, 2.5, 3.5);  // length, width, height [m]
   Material material = Material::kVehicle;
 };
@@ -126,5 +127,8 @@ struct MoverPose {
   double yaw_rad;
 };
 MoverPose MoverPoseAt(const MovingVehicle& mover, double t);
+
+// Point and heading at arc length s along the route (clamped to its ends).
+MoverPose AlongRoute(const Route& route, double s);
 
 }  // namespace galio

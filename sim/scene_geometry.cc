@@ -1,4 +1,5 @@
 // The analytic parts of a scene: terrain height, route length, moving-vehicle poses.
+#include <algorithm>
 #include <cmath>
 
 #include "common/units.h"
@@ -57,11 +58,18 @@ double Terrain::Height(double x, double y) const {
 
 double Route::Length() const { return PathLength(waypoints, closed); }
 
+MoverPose AlongRoute(const Route& route, double s) {
+  if (route.waypoints.size() < 2) return {Eigen::Vector2d::Zero(), 0.0};
+  return AlongPolyline(route.waypoints, route.closed, std::clamp(s, 0.0, route.Length()));
+}
+
 MoverPose MoverPoseAt(const MovingVehicle& mover, double t) {
   if (mover.path.size() < 2)
     return {mover.path.empty() ? Eigen::Vector2d::Zero() : mover.path[0], 0};
   const double length = PathLength(mover.path, mover.closed);
-  double s = mover.start_offset_m + mover.speed_mps * t;
+  // Without a start time the mover has been driving forever (also before t = 0).
+  const double driving_s = mover.start_time_s > 0 ? std::max(0.0, t - mover.start_time_s) : t;
+  double s = mover.start_offset_m + mover.speed_mps * driving_s;
   if (mover.closed) {
     s = std::fmod(s, length);
     if (s < 0) s += length;

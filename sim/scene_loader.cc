@@ -165,11 +165,40 @@ void ReadTrees(std::vector<SceneYaml> list, const Terrain& terrain, Scene* scene
   }
 }
 
+}  // namespace
+
+// A path beside the route from arc length from_m to to_m, offset_m to its left (< 0: right),
+// every 5 m: a vehicle driving alongside the ego car in the next lane.
+std::vector<Eigen::Vector2d> PathAlongRoute(SceneYaml y, const Route& route) {
+  const double length = route.Length();
+  const double from = y.RequiredDouble("from_m", 0, length);
+  const double to = y.RequiredDouble("to_m", 0, length);
+  const double offset = y.Double("offset_m", 3.5, -50, 50);
+  y.Finish();
+  if (to < from + 5) y.Fail("to_m", "must lie at least 5 m after from_m");
+  std::vector<Eigen::Vector2d> path;
+  const int steps = static_cast<int>(std::ceil((to - from) / 5.0));
+  for (int i = 0; i <= steps; ++i) {
+    const MoverPose p = AlongRoute(route, from + (to - from) * i / steps);
+    const Eigen::Vector2d left(-std::sin(p.yaw_rad), std::cos(p.yaw_rad));
+    const Eigen::Vector2d q = p.xy + offset * left;
+    // Corners bunch the offset points up on their inner side: keep them apart.
+    if (path.empty() || (q - path.back()).norm() >= 1.0) path.push_back(q);
+  }
+  return path;
+}
+
 void ReadMovers(std::vector<SceneYaml> list, Scene* scene) {
   for (SceneYaml& y : list) {
     MovingVehicle mover;
     mover.name = y.String("name", "mover" + std::to_string(scene->movers.size()));
-    mover.path = y.Points("path", 2, -kCoord, kCoord);
+    if (y.Has("along_route")) {
+      if (y.Has("path")) y.Fail("path", "give either path or along_route, not both");
+      mover.path = PathAlongRoute(y.Map("along_route"), scene->route);
+    } else {
+      mover.path = y.Points("path", 2, -kCoord, kCoord);
+    }
+    mover.start_time_s = y.Double("start_time_s", 0, 0, 1e5);
     mover.closed = y.Bool("closed", mover.closed);
     mover.speed_mps = y.Double("speed_mps", mover.speed_mps, 0, 40);
     mover.start_offset_m = y.Double("start_offset_m", 0, -kCoord, kCoord);
@@ -184,6 +213,8 @@ void ReadMovers(std::vector<SceneYaml> list, Scene* scene) {
     scene->movers.push_back(mover);
   }
 }
+
+namespace {
 
 void ReadWater(std::vector<SceneYaml> list, Scene* scene) {
   for (SceneYaml& y : list) {

@@ -26,6 +26,13 @@ struct Interval {
 // Returns false for an unknown name.
 bool MaterialFromName(const std::string& name, Material* material);
 
+class SceneYaml;
+struct Scene;
+
+// The entries of a `movers:` list (scenes/README.md) added to scene->movers; a scenario's
+// traffic uses the same. A mover `along_route` needs scene->route.
+void ReadMovers(std::vector<SceneYaml> list, Scene* scene);
+
 class SceneYaml {
  public:
   // `path` is the key path of `node` within the file ("" for the document root).

@@ -58,7 +58,8 @@ void GnssStream::EmitUntil(const Se3Spline& truth, bool complete, const RayQuery
     const Eigen::Vector3d antenna = k.T_world_body * lever_arm_m_;
     const Eigen::Vector3d antenna_velocity =
         k.v_world + k.T_world_body.rotation() * k.omega_body.cross(lever_arm_m_);
-    const GpsEpoch epoch = model_.Measure(t, antenna, antenna_velocity, world);
+    GpsEpoch epoch = model_.Measure(t, antenna, antenna_velocity, world);
+    if (fault_ && !fault_(&epoch)) continue;
     GnssEpochRecord r;
     r.t = t;
     r.sentences = EncodeNmea(epoch, start_unix_ + t);

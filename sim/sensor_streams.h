@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -41,9 +42,9 @@ class ImuStream {
 
 // One receiver epoch as a device would send it, and what it was against the truth.
 struct GnssEpochRecord {
-  double t = 0;           // [s] dataset time
-  std::string sentences;  // the NMEA block of the epoch
-  bool valid = false;     // the receiver had a fix
+  double t = 0;                                                // [s] dataset time
+  std::string sentences;                                       // the NMEA block of the epoch
+  bool valid = false;                                          // the receiver had a fix
   Eigen::Vector3d antenna_fix_enu = Eigen::Vector3d::Zero();   // [m] when valid
   Eigen::Vector3d antenna_true_enu = Eigen::Vector3d::Zero();  // [m]
 };
@@ -58,8 +59,12 @@ class GnssStream {
   // spline's end as ImuStream does; the antenna's line of sight traced through `world`.
   void EmitUntil(const Se3Spline& truth, bool complete, const RayQuery& world,
                  std::vector<GnssEpochRecord>* out);
+  // What a faulty receiver makes of each epoch before it encodes it; false: it sends nothing.
+  using Fault = std::function<bool(GpsEpoch*)>;
+  void SetFault(Fault fault) { fault_ = std::move(fault); }
 
  private:
+  Fault fault_;
   GpsReceiverModel model_;
   double start_unix_, period_s_;
   Eigen::Vector3d lever_arm_m_;

@@ -79,3 +79,15 @@ endforeach()
 set(GALIO_LABEL_SCRIPT ${CMAKE_CURRENT_BINARY_DIR}/galio_slow_labels.cmake)
 configure_file(${CMAKE_CURRENT_SOURCE_DIR}/slow_labels.cmake.in ${GALIO_LABEL_SCRIPT} @ONLY)
 set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${GALIO_LABEL_SCRIPT})
+
+# The closed-loop scenario suite (scenarios/*.yaml): each scenario a test of its own, passing
+# when `galio drive` meets the scenario's criteria (exit 0; 3 when it misses one). One
+# ray-casting thread each, so that `ctest -j2` runs two of them on the two cores.
+file(GLOB GALIO_SCENARIOS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+foreach(scenario ${GALIO_SCENARIOS})
+  get_filename_component(name ${scenario} NAME_WE)
+  add_test(NAME scenario.${name}
+    COMMAND galio drive ${scenario} --out ${CMAKE_CURRENT_BINARY_DIR}/scenario_runs/${name}
+      --overwrite --quiet --threads 1)
+  set_tests_properties(scenario.${name} PROPERTIES LABELS closed_loop)
+endforeach()

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "closed_loop/closed_loop_run.h"
+#include "closed_loop/scenario.h"
 #include "common/params.h"
 #include "tests/cli_runner.h"
 
@@ -166,7 +167,7 @@ TEST(ClosedLoop, ALostEstimatorStopsTheCar) {
   EXPECT_NE(s.ended_because.find("safe stop"), std::string::npos) << s.ended_because;
   EXPECT_LT(s.route_fraction, 0.01);
   // The drive ended stop_hold_s (2 s) after the car stood still, long before its 20 s.
-  EXPECT_LT(s.simulated_s, s.safe_stop_t + 2.0 + 1.5);
+  EXPECT_LT(s.simulated_s, s.safe_stop_t + 3.0 + 2.0);  // braking from speed, then the hold
   fs::remove_all(run);
 }
 
@@ -200,6 +201,46 @@ TEST(DriveCommand, BadInputExitsTwoNamingIt) {
       test_cli::Galio("drive --out " + Scratch("bad_key") + " --set closed_loop.latency=0.1");
   EXPECT_EQ(bad_key.status, 2) << bad_key.output;
   EXPECT_NE(bad_key.output.find("closed_loop.latency"), std::string::npos) << bad_key.output;
+}
+
+}  // namespace
+}  // namespace galio
+
+namespace galio {
+namespace {
+
+// A scenario must be able to fail: a scenario's criteria, with an estimator whose LiDAR is
+// disabled (every return dropped as farther than 1.5 m), are missed, for the right reasons.
+TEST(Scenario, ABrokenEstimatorFailsTheCriteriaItShould) {
+  Scenario scenario =
+      LoadScenario(std::string(GALIO_SOURCE_DIR) + "/scenarios/industrial-gps-jump.yaml");
+  scenario.sets.push_back("estimator.features.image.max_range_m=1.5");
+  DriveRequest r = ScenarioRequest(scenario);
+  r.out_dir = Scratch("broken");
+  r.quiet = true;
+  const DriveSummary s = RunClosedLoop(r, {});
+  EXPECT_FALSE(s.passed);
+  bool completes = false;
+  for (const std::string& c : s.failed_criteria) completes |= c.rfind("completes", 0) == 0;
+  EXPECT_TRUE(completes) << "the drive should have missed `completes`";
+  EXPECT_TRUE(s.safe_stop);
+  EXPECT_FALSE(s.collision);
+  // The verdict says so on disk too.
+  const std::string verdict = ReadFile(r.out_dir + "/verdict.json");
+  EXPECT_NE(verdict.find("\"pass\": false"), std::string::npos) << verdict;
+  EXPECT_TRUE(fs::exists(r.out_dir + "/report.md"));
+  fs::remove_all(r.out_dir);
+}
+
+TEST(DriveCommand, AScenarioThatMissesItsCriteriaExitsThree) {
+  const std::string out = Scratch("exit3");
+  const test_cli::Result r = test_cli::Galio(
+      "drive " + std::string(GALIO_SOURCE_DIR) +
+      "/scenarios/industrial-lidar-lost-long.yaml --quiet --out " + out +
+      " --set closed_loop.max_estimate_age_s=60");  // it no longer stops: safe_stop missed
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_NE(r.output.find("safe_stop"), std::string::npos) << r.output;
+  fs::remove_all(out);
 }
 
 }  // namespace
