@@ -118,7 +118,7 @@ std::vector<std::string> ScenarioFiles(const std::string& dir) {
   return files;
 }
 
-SuiteCase RunSuiteCase(const DriveOptions& o, const std::string& file) {
+SuiteCase RunSuiteCase(const DriveOptions& o, const std::string& file, bool* bad_input) {
   SuiteCase c;
   c.name = fs::path(file).stem().string();
   c.classname = "closed_loop";
@@ -140,6 +140,10 @@ SuiteCase RunSuiteCase(const DriveOptions& o, const std::string& file) {
     if (!s.passed) c.message = c.output;
   } catch (const RunInterrupted&) {
     throw;
+  } catch (const InputError& e) {
+    c.outcome = SuiteCase::Outcome::kError;
+    c.message = e.what();
+    *bad_input = true;
   } catch (const std::exception& e) {
     c.outcome = SuiteCase::Outcome::kError;
     c.message = e.what();
@@ -155,9 +159,10 @@ void RunSuite(const DriveOptions& o) {
   const std::vector<std::string> files = ScenarioFiles(o.suite);
   fs::create_directories(o.out_dir);
   std::vector<SuiteCase> cases;
+  bool bad_input = false;
   for (const std::string& file : files) {
     ThrowIfStopRequested();
-    cases.push_back(RunSuiteCase(o, file));
+    cases.push_back(RunSuiteCase(o, file, &bad_input));
     const SuiteCase& c = cases.back();
     const char* outcome = c.outcome == SuiteCase::Outcome::kPass   ? "pass"
                           : c.outcome == SuiteCase::Outcome::kFail ? "FAIL"
@@ -178,6 +183,7 @@ void RunSuite(const DriveOptions& o) {
   }
   std::printf("suite: %zu scenarios, %zu passed, %d failed, %d errors\n", cases.size(),
               cases.size() - failed - errors, failed, errors);
+  if (bad_input) throw ConfigError("a scenario could not run for bad input (see above)");
   if (errors > 0) throw std::runtime_error(std::to_string(errors) + " scenarios could not run");
   if (failed > 0) throw CriteriaFailed(std::to_string(failed) + " scenarios missed their criteria");
 }

@@ -20,8 +20,9 @@ Eigen::Vector2d Rotate(double yaw, const Eigen::Vector2d& v) {
 std::vector<Eigen::Vector2d> Corners(const Eigen::Vector2d& c, double yaw,
                                      const Eigen::Vector2d& h) {
   std::vector<Eigen::Vector2d> out;
-  for (const Eigen::Vector2d& d : {Eigen::Vector2d(h.x(), h.y()), Eigen::Vector2d(-h.x(), h.y()),
-                                   Eigen::Vector2d(-h.x(), -h.y()), Eigen::Vector2d(h.x(), -h.y())}) {
+  for (const Eigen::Vector2d& d :
+       {Eigen::Vector2d(h.x(), h.y()), Eigen::Vector2d(-h.x(), h.y()),
+        Eigen::Vector2d(-h.x(), -h.y()), Eigen::Vector2d(h.x(), -h.y())}) {
     out.push_back(c + Rotate(yaw, d));
   }
   return out;

@@ -86,19 +86,21 @@ std::vector<std::string> ExpectedEvents(DeviceFaultKind kind) {
   }
 }
 
-// The online estimate against the truth (`galio evaluate`'s figures).
-void EstimateErrors(const Trajectory& truth, const Trajectory& online, DriveSummary* s) {
+// The drive's final estimate against the truth (`galio evaluate`'s figures). (Not the online
+// one: it changes frame when the GPS aligns; what the controller got is measured in the route
+// frame instead, localization_*.)
+void EstimateErrors(const Trajectory& truth, const Trajectory& estimate, DriveSummary* s) {
   s->ape_enu_mean_m = s->ape_enu_max_m = s->ape_se3_mean_m = s->ape_se3_max_m = s->rpe_100m_pct =
       std::numeric_limits<double>::quiet_NaN();
-  if (online.size() < 3) return;
+  if (estimate.size() < 3) return;
   EvaluationConfig c;
   try {
     c.alignment = AlignmentMode::kNone;
-    const EvaluationResult enu = EvaluateTrajectory(truth, online, c);
+    const EvaluationResult enu = EvaluateTrajectory(truth, estimate, c);
     s->ape_enu_mean_m = enu.position_error_m.mean;
     s->ape_enu_max_m = enu.position_error_m.max;
     c.alignment = AlignmentMode::kSe3;
-    const EvaluationResult se3 = EvaluateTrajectory(truth, online, c);
+    const EvaluationResult se3 = EvaluateTrajectory(truth, estimate, c);
     s->ape_se3_mean_m = se3.position_error_m.mean;
     s->ape_se3_max_m = se3.position_error_m.max;
     if (!se3.segments.empty() && se3.segments.front().segments > 0) {
@@ -419,7 +421,7 @@ DriveSummary ClosedLoop::Finish(const StagedDirectory& run) {
   log_.Close();
   const Trajectory truth = SampleTruth(session_.truth(), r_.config.sim.ground_truth_rate_hz);
   WriteTum(run.Path("truth.tum"), truth);
-  EstimateErrors(truth, ReadTum(run.Path("trajectory_online.tum")), &s);
+  EstimateErrors(truth, ReadTum(run.Path("trajectory.tum")), &s);
   for (double d = 0; d <= track_.path_length_m(); d += 1.0) {
     const Eigen::Vector2d p = session_.vehicle().follower().path().At(d).p;
     traces_.route.emplace_back(p.x(), p.y(), 0.0);

@@ -76,8 +76,9 @@ struct DriveSummary {
   bool collision = false;
   std::vector<FaultReport> faults;
   std::vector<RunEvent> events;  // all the run's (events.csv)
-  // The estimate (trajectory_online.tum) against the truth: in ENU as it is, SE(3)-aligned,
-  // and its relative error over 100 m [m, %]; NaN where the drive was too short.
+  // The final estimate (trajectory.tum) against the truth: in ENU as it is (meaningless when
+  // the GPS never aligned), SE(3)-aligned, and its relative error over 100 m [m, %]; NaN where
+  // the drive was too short.
   double ape_enu_mean_m = 0, ape_enu_max_m = 0, ape_se3_mean_m = 0, ape_se3_max_m = 0;
   double rpe_100m_pct = 0;
   // A scenario's verdict: every criterion met (true without a scenario).

@@ -95,6 +95,17 @@ void WriteDriveJson(const std::string& path, const DriveRequest& r, const DriveS
   std::fprintf(f, "  \"localization_mean_m\": %.4f,\n  \"localization_max_m\": %.4f,\n",
                s.localization_mean_m, s.localization_max_m);
   std::fprintf(f,
+               "  \"ape_enu_mean_m\": %s,\n  \"ape_enu_max_m\": %s,\n  \"ape_se3_mean_m\": %s,\n"
+               "  \"ape_se3_max_m\": %s,\n  \"rpe_100m_pct\": %s,\n",
+               JsonNumber(s.ape_enu_mean_m).c_str(), JsonNumber(s.ape_enu_max_m).c_str(),
+               JsonNumber(s.ape_se3_mean_m).c_str(), JsonNumber(s.ape_se3_max_m).c_str(),
+               JsonNumber(s.rpe_100m_pct).c_str());
+  std::fprintf(f,
+               "  \"clearance_min_m\": %.3f,\n  \"closest_obstacle\": %s,\n  \"clearance_t\": "
+               "%.2f,\n  \"collision\": %s,\n",
+               s.clearance_min_m, JsonString(s.closest_obstacle).c_str(), s.clearance_t,
+               s.collision ? "true" : "false");
+  std::fprintf(f,
                "  \"revolutions\": %d,\n  \"skipped_revolutions\": %d,\n  \"median_ms\": %.2f,\n"
                "  \"p99_ms\": %.2f,\n  \"gps_aligned\": %s\n}\n",
                s.revolutions, s.skipped_revolutions, s.median_ms, s.p99_ms,

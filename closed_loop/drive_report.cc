@@ -42,8 +42,8 @@ void PathsFigure(const std::string& path, const DriveSummary& s, const DriveTrac
       {"galio's estimate (as the controller got it)", tr.estimate, kEstimateRgb,
        TrackLayer::Style::kLine, 2.0, 1.0, true}};
   for (const FaultReport& f : s.faults) {
-    TrackLayer fault{"fault: " + FaultLabel(f.fault), {}, kFaultRgb, TrackLayer::Style::kDots,
-                     6.0, 0.8, false};
+    TrackLayer fault{
+        "fault: " + FaultLabel(f.fault), {}, kFaultRgb, TrackLayer::Style::kDots, 6.0, 0.8, false};
     for (size_t i = 0; i < tr.truth.size(); ++i) {
       if (f.fault.Active(tr.t_truth[i])) fault.points_world.push_back(tr.truth[i]);
     }
@@ -66,8 +66,12 @@ void ErrorsFigure(const std::string& path, const DriveSummary& s, const DriveTra
   }
   for (const FaultReport& f : s.faults) {
     const double t1 = f.fault.duration_s > 0 ? f.fault.t0_s + f.fault.duration_s : s.simulated_s;
-    series.push_back({"fault: " + FaultLabel(f.fault), {f.fault.t0_s, t1}, {0.0, 0.0}, kFaultRgb,
-                      PlotSeries::Style::kLine, 10.0});
+    series.push_back({"fault: " + FaultLabel(f.fault),
+                      {f.fault.t0_s, t1},
+                      {0.0, 0.0},
+                      kFaultRgb,
+                      PlotSeries::Style::kLine,
+                      10.0});
   }
   if (series.empty()) return;
   LinePlotOptions options;
@@ -95,10 +99,10 @@ void MeasuresTable(std::ostream& md, const DriveSummary& s) {
   line("cross-track error of the true car, max", "%.3f m", s.cross_track_max_m);
   line("localisation error (what the controller got), mean", "%.3f m", s.localization_mean_m);
   line("localisation error, max", "%.3f m", s.localization_max_m);
-  line("estimate in ENU, mean error", "%.3f m", s.ape_enu_mean_m);
-  line("estimate SE(3)-aligned, mean error", "%.3f m", s.ape_se3_mean_m);
-  line("estimate SE(3)-aligned, max error", "%.3f m", s.ape_se3_max_m);
-  line("estimate relative error over 100 m", "%.3f %%", s.rpe_100m_pct);
+  line("final estimate (trajectory.tum) in ENU, mean error", "%.3f m", s.ape_enu_mean_m);
+  line("final estimate SE(3)-aligned, mean error", "%.3f m", s.ape_se3_mean_m);
+  line("final estimate SE(3)-aligned, max error", "%.3f m", s.ape_se3_max_m);
+  line("final estimate, relative error over 100 m", "%.3f %%", s.rpe_100m_pct);
   std::snprintf(row, sizeof(row), "%.2f m (%s at %.1f s)%s", s.clearance_min_m,
                 s.closest_obstacle.c_str(), s.clearance_t, s.collision ? ": COLLISION" : "");
   md << "| closest approach to an obstacle | " << row << " |\n";
@@ -136,8 +140,10 @@ void WriteDriveReport(const std::string& dir, const DriveRequest& r, const Drive
   const Scenario* sc = r.scenario;
   md << "# Closed-loop drive" << (sc ? ": " + sc->name : "") << "\n\n";
   if (sc && !sc->description.empty()) md << sc->description << "\n\n";
+  char drive[64];
+  std::snprintf(drive, sizeof(drive), "%.0f s", r.duration_s);
   md << "Scene `" << r.scene << "`, seed " << r.seed << ", "
-     << (r.duration_s > 0 ? std::to_string(r.duration_s) + " s" : "the whole route") << ".\n\n";
+     << (r.duration_s > 0 ? drive : "the whole route") << ".\n\n";
   if (criteria) {
     md << "## Verdict: " << (AllPass(*criteria) ? "PASS" : "FAIL")
        << "\n\n| criterion | expected | measured | |\n|---|---|---|---|\n";

@@ -15,10 +15,10 @@ namespace galio {
 
 // What the drive recorded for its figures, in the world frame.
 struct DriveTraces {
-  std::vector<Eigen::Vector3d> route;               // the follower's path, every metre
-  std::vector<double> t_truth;                      // [s]
-  std::vector<Eigen::Vector3d> truth, estimate;     // true body, and the controller's pose
-  std::vector<double> t_track, cross_track_m;       // while driving
+  std::vector<Eigen::Vector3d> route;            // the follower's path, every metre
+  std::vector<double> t_truth;                   // [s]
+  std::vector<Eigen::Vector3d> truth, estimate;  // true body, and the controller's pose
+  std::vector<double> t_track, cross_track_m;    // while driving
   std::vector<double> t_localization, localization_m;
 };
 

@@ -42,8 +42,9 @@ DeviceFault ReadFault(SceneYaml y, DeviceFaultKind kind) {
   DeviceFault f;
   f.kind = kind;
   f.t0_s = y.RequiredDouble("t0_s", 0, kLongest);
-  f.duration_s = kind == DeviceFaultKind::kImuBiasStep ? y.Double("duration_s", 0, 0, kLongest)
-                                                        : y.RequiredDouble("duration_s", 0.001, kLongest);
+  f.duration_s = kind == DeviceFaultKind::kImuBiasStep
+                     ? y.Double("duration_s", 0, 0, kLongest)
+                     : y.RequiredDouble("duration_s", 0.001, kLongest);
   switch (kind) {
     case DeviceFaultKind::kGpsJump:
       f.jump_m = y.RequiredDouble("jump_m", 0, 1e4);
@@ -144,9 +145,8 @@ void CheckFaultTimes(const Scenario& s, const DriveConfig& config, const Scene& 
                                    " s, after the drive's end (" + std::to_string(end) + " s)");
     }
     if (s.duration_s > 0 && f.t0_s + f.duration_s > s.duration_s) {
-      root->Fail(key + "duration_s",
-                 "the fault lasts past the drive's end (duration_s " +
-                     std::to_string(s.duration_s) + " s)");
+      root->Fail(key + "duration_s", "the fault lasts past the drive's end (duration_s " +
+                                         std::to_string(s.duration_s) + " s)");
     }
   }
 }

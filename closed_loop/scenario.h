@@ -17,9 +17,9 @@ namespace galio {
 
 // What the drive must show; every criterion given is checked, the others are not.
 struct PassCriteria {
-  std::optional<bool> completes;      // reached the end of the route (or the duration)
-  std::optional<bool> safe_stop;      // braked to a safe stop (true: the scenario expects one)
-  std::optional<bool> no_collision;   // the car's footprint never touched an obstacle
+  std::optional<bool> completes;     // reached the end of the route (or the duration)
+  std::optional<bool> safe_stop;     // braked to a safe stop (true: the scenario expects one)
+  std::optional<bool> no_collision;  // the car's footprint never touched an obstacle
   std::optional<double> cross_track_max_m, cross_track_mean_m;
   std::optional<double> localization_max_m;  // what the controller got against the truth
   std::optional<double> route_fraction_min;
@@ -30,7 +30,7 @@ struct PassCriteria {
 // The LiDAR-IMU extrinsic the estimator is given, wrong by a rotation about one IMU axis.
 struct ExtrinsicError {
   double rotation_deg = 0;
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // "roll" x, "pitch" y, "yaw" z
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();    // "roll" x, "pitch" y, "yaw" z
   Eigen::Vector3d lever_m = Eigen::Vector3d::Zero();  // added to the translation [m]
 };
 

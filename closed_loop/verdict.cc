@@ -80,10 +80,11 @@ void WriteVerdictJson(const std::string& path, const Scenario& sc, const DriveSu
                  "\"reported_t_s\": %s, \"event\": %s, \"action\": %s, \"detail\": %s}",
                  i ? "," : "", JsonString(DeviceFaultName(r.fault.kind)).c_str(),
                  JsonNumber(r.fault.t0_s).c_str(), JsonNumber(r.fault.duration_s).c_str(),
-                 !r.expects_event ? "null" : r.detected ? "true" : "false",
-                 r.detected ? JsonNumber(r.reported_t).c_str() : "null",
-                 JsonString(r.kind).c_str(), JsonString(r.action).c_str(),
-                 JsonString(r.detail).c_str());
+                 !r.expects_event ? "null"
+                 : r.detected     ? "true"
+                                  : "false",
+                 r.detected ? JsonNumber(r.reported_t).c_str() : "null", JsonString(r.kind).c_str(),
+                 JsonString(r.action).c_str(), JsonString(r.detail).c_str());
   }
   std::fprintf(f, "\n  ]\n}\n");
   const bool ok = std::ferror(f) == 0;

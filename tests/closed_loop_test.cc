@@ -245,3 +245,34 @@ TEST(DriveCommand, AScenarioThatMissesItsCriteriaExitsThree) {
 
 }  // namespace
 }  // namespace galio
+
+namespace galio {
+namespace {
+
+// The suite goes on past a failing and a broken scenario, and its JUnit XML says which was which.
+TEST(DriveCommand, ASuiteRunsEveryScenarioAndWritesJunit) {
+  const fs::path dir = Scratch("suite_files");
+  fs::create_directories(dir);
+  std::ofstream(dir / "a-passes.yaml")
+      << "description: stands and leaves\nscene: block\nseed: 2\nduration_s: 6\n"
+         "pass: {completes: true, no_collision: true}\n";
+  std::ofstream(dir / "b-fails.yaml")
+      << "description: cannot meet it\nscene: block\nseed: 2\nduration_s: 6\n"
+         "pass: {route_fraction_min: 0.9}\n";
+  std::ofstream(dir / "c-bad.yaml") << "description: a typo\nscene: block\nsede: 2\n";
+  const std::string out = Scratch("suite_runs"), junit = Scratch("suite.xml");
+  const test_cli::Result r =
+      test_cli::Galio("drive --suite " + dir.string() + " --out " + out + " --junit " + junit);
+  EXPECT_EQ(r.status, 2) << r.output;  // bad input outranks a missed criterion
+  EXPECT_NE(r.output.find("3 scenarios, 1 passed, 1 failed, 1 errors"), std::string::npos)
+      << r.output;
+  const std::string xml = ReadFile(junit);
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"1\" errors=\"1\""), std::string::npos) << xml;
+  EXPECT_NE(xml.find("route_fraction_min"), std::string::npos) << xml;
+  EXPECT_NE(xml.find("sede"), std::string::npos) << xml;
+  EXPECT_TRUE(fs::exists(out + "/a-passes/verdict.json"));
+  for (const std::string& p : {dir.string(), out, junit}) fs::remove_all(p);
+}
+
+}  // namespace
+}  // namespace galio

@@ -1,5 +1,7 @@
 // Scenario files (closed_loop/scenario.h), the devices' faults (sim/device_faults.h) and the
 // suite's JUnit XML (closed_loop/junit_xml.h).
+#include "closed_loop/scenario.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "closed_loop/junit_xml.h"
-#include "closed_loop/scenario.h"
 #include "common/local_enu.h"
 #include "common/params.h"
 #include "sim/device_faults.h"
@@ -91,9 +92,10 @@ TEST(Scenario, ABadKeyIsAnErrorNamingTheFileAndTheKey) {
   const std::string e = LoadError("bad_key", "scene: industrial\nduraton_s: 10\n");
   EXPECT_NE(e.find("galio_scenario_bad_key.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("duraton_s"), std::string::npos) << e;
-  const std::string fault_key = LoadError(
-      "bad_fault_key", "scene: industrial\nduration_s: 30\nfaults:\n"
-                       "  - {type: gps_outage, t0_s: 5, duration_s: 5, jump_m: 3}\n");
+  const std::string fault_key =
+      LoadError("bad_fault_key",
+                "scene: industrial\nduration_s: 30\nfaults:\n"
+                "  - {type: gps_outage, t0_s: 5, duration_s: 5, jump_m: 3}\n");
   EXPECT_NE(fault_key.find("faults[0].jump_m"), std::string::npos) << fault_key;
   const std::string type = LoadError(
       "bad_type", "scene: industrial\nfaults:\n  - {type: gps_hiccup, t0_s: 5, duration_s: 5}\n");
@@ -101,20 +103,21 @@ TEST(Scenario, ABadKeyIsAnErrorNamingTheFileAndTheKey) {
   const std::string param =
       LoadError("bad_param", "scene: industrial\nset: {estimator.no_such_key: 1}\n");
   EXPECT_NE(param.find("estimator.no_such_key"), std::string::npos) << param;
-  const std::string range = LoadError(
-      "bad_range", "scene: industrial\nfaults:\n"
-                   "  - {type: lidar_packet_loss, t0_s: 5, duration_s: 5, probability: 2}\n");
+  const std::string range =
+      LoadError("bad_range",
+                "scene: industrial\nfaults:\n"
+                "  - {type: lidar_packet_loss, t0_s: 5, duration_s: 5, probability: 2}\n");
   EXPECT_NE(range.find("faults[0].probability"), std::string::npos) << range;
 }
 
 TEST(Scenario, AFaultOutsideTheDriveIsAnError) {
-  const std::string late = LoadError(
-      "late", "scene: industrial\nduration_s: 30\nfaults:\n"
-              "  - {type: gps_outage, t0_s: 40, duration_s: 5}\n");
+  const std::string late = LoadError("late",
+                                     "scene: industrial\nduration_s: 30\nfaults:\n"
+                                     "  - {type: gps_outage, t0_s: 40, duration_s: 5}\n");
   EXPECT_NE(late.find("faults[0].t0_s"), std::string::npos) << late;
-  const std::string past = LoadError(
-      "past", "scene: industrial\nduration_s: 30\nfaults:\n"
-              "  - {type: gps_outage, t0_s: 20, duration_s: 20}\n");
+  const std::string past = LoadError("past",
+                                     "scene: industrial\nduration_s: 30\nfaults:\n"
+                                     "  - {type: gps_outage, t0_s: 20, duration_s: 20}\n");
   EXPECT_NE(past.find("faults[0].duration_s"), std::string::npos) << past;
   // The whole route lasts a few minutes, not an hour.
   const std::string whole = LoadError(
@@ -254,12 +257,15 @@ TEST(DeviceFaults, PacketLossDropsWholePacketsAtItsRate) {
 TEST(JunitXml, CountsEscapesAndReportsEachCase) {
   std::vector<SuiteCase> cases(3);
   cases[0] = {"clean", "closed_loop.industrial", 12.5, SuiteCase::Outcome::kPass, "", "PASS"};
-  cases[1] = {"jump <80 m>", "closed_loop.industrial", 3.0, SuiteCase::Outcome::kFail,
-              "cross_track_max_m: 0.7 (<= 0.5) & more", ""};
+  cases[1] = {"jump <80 m>",
+              "closed_loop.industrial",
+              3.0,
+              SuiteCase::Outcome::kFail,
+              "cross_track_max_m: 0.7 (<= 0.5) & more",
+              ""};
   cases[2] = {"bad", "closed_loop", 0.0, SuiteCase::Outcome::kError, "file \"x\": no", ""};
   const std::string xml = JunitXml("suite", cases);
-  EXPECT_NE(xml.find("tests=\"3\" failures=\"1\" errors=\"1\" time=\"15.500\""),
-            std::string::npos)
+  EXPECT_NE(xml.find("tests=\"3\" failures=\"1\" errors=\"1\" time=\"15.500\""), std::string::npos)
       << xml;
   EXPECT_NE(xml.find("name=\"jump &lt;80 m&gt;\""), std::string::npos) << xml;
   EXPECT_NE(xml.find("<failure message=\"cross_track_max_m: 0.7 (&lt;= 0.5) &amp; more\">"),
@@ -267,6 +273,21 @@ TEST(JunitXml, CountsEscapesAndReportsEachCase) {
       << xml;
   EXPECT_NE(xml.find("<error message=\"file &quot;x&quot;: no\">"), std::string::npos) << xml;
   EXPECT_EQ(XmlEscape(std::string("a\x01") + "b"), "ab");
+}
+
+}  // namespace
+}  // namespace galio
+
+namespace galio {
+namespace {
+
+TEST(Scenario, LapsRepeatTheRoute) {
+  const std::string file = WriteScenario("laps", "description: twice\nscene: block\nlaps: 2\n");
+  const Scenario s = LoadScenario(file);
+  const Scene once = LoadScene("block", s.seed), twice = ScenarioScene(s);
+  EXPECT_EQ(twice.route.waypoints.size(), 2 * once.route.waypoints.size());
+  EXPECT_NEAR(twice.route.Length(), 2 * once.route.Length(), 1e-6);
+  fs::remove(file);
 }
 
 }  // namespace
