@@ -166,6 +166,7 @@ Scene ScenarioScene(const Scenario& s) {
       scene.route.waypoints.insert(scene.route.waypoints.end(), lap.begin(), lap.end());
     }
   }
+  scene.route.speed_zones = s.speed_profile;
   return scene;
 }
 
@@ -196,6 +197,15 @@ Scenario LoadScenario(const std::string& file) {
   if (speed > 0) {
     s.sets.push_back("sim.vehicle.speed_kmh=" + std::to_string(speed));
     config.sim.vehicle.speed_kmh = speed;
+  }
+  for (SceneYaml& z : root.List("speed_profile")) {
+    SpeedZone zone;
+    zone.from_m = z.RequiredDouble("from_m", 0, 1e6);
+    zone.to_m = z.RequiredDouble("to_m", 0, 1e6);
+    zone.speed_kmh = z.RequiredDouble("speed_kmh", 1, 60);
+    z.Finish();
+    if (zone.to_m <= zone.from_m) z.Fail("to_m", "must lie after from_m");
+    s.speed_profile.push_back(zone);
   }
   s.traffic = root.List("traffic");
   ReadFaults(root.List("faults"), &s);

@@ -45,7 +45,8 @@ struct Scenario {
   // Parameter overrides as key=value (sim.*, estimator.*, closed_loop.*): start_time_utc and
   // speed_kmh become sim.start_time_utc and sim.vehicle.speed_kmh.
   std::vector<std::string> sets;
-  std::vector<SceneYaml> traffic;  // `movers:` entries added to the scene (sim/scene_yaml.h)
+  std::vector<SpeedZone> speed_profile;  // slower stretches of the route
+  std::vector<SceneYaml> traffic;        // `movers:` entries added to the scene (sim/scene_yaml.h)
   std::vector<DeviceFault> faults;
   std::optional<ExtrinsicError> extrinsic_error;
   PassCriteria pass;

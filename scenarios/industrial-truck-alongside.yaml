@@ -4,6 +4,9 @@ description: >
 scene: industrial
 seed: 13
 duration_s: 45
+speed_profile:
+  # Slower past the truck's start, then back to the cruise speed.
+  - {from_m: 0, to_m: 60, speed_kmh: 15}
 traffic:
   - name: truck_alongside
     along_route: {from_m: 5, to_m: 175, offset_m: 3.8}

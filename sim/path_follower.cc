@@ -174,6 +174,10 @@ ReferencePath::ReferencePath(const Route& route, double cruise_mps, const PathFo
     const double k_abs = std::abs(samples_[i].curvature);
     speed_[i] = k_abs > 1e-9 ? std::min(cruise_mps, std::sqrt(c.lateral_accel_max_mps2 / k_abs))
                              : cruise_mps;
+    for (const SpeedZone& z : route.speed_zones) {
+      const double s = step_ * static_cast<double>(i);
+      if (s >= z.from_m && s <= z.to_m) speed_[i] = std::min(speed_[i], z.speed_kmh / 3.6);
+    }
   }
   speed_[n - 1] = 0;
   for (int i = n - 2; i >= 0; --i) {

@@ -90,11 +90,18 @@ struct WaterRegion {
   double level_m = -1.0;
 };
 
+// A stretch of the route driven slower than the cruise speed (a work zone, a gate).
+struct SpeedZone {
+  double from_m = 0, to_m = 0;  // arc length along the driven path [m]
+  double speed_kmh = 10;
+};
+
 // The ego route: a polyline the path follower tracks, with a target speed.
 struct Route {
   std::vector<Eigen::Vector2d> waypoints;  // first point is the start (ENU origin xy)
   bool closed = true;                      // returns to its start
   double speed_kmh = 20;                   // cruise target
+  std::vector<SpeedZone> speed_zones;      // slower stretches (a scenario's speed profile)
   double Length() const;
 };
 

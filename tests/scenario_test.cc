@@ -14,6 +14,7 @@
 #include "common/local_enu.h"
 #include "common/params.h"
 #include "sim/device_faults.h"
+#include "sim/path_follower.h"
 
 namespace galio {
 namespace {
@@ -287,6 +288,27 @@ TEST(Scenario, LapsRepeatTheRoute) {
   const Scene once = LoadScene("block", s.seed), twice = ScenarioScene(s);
   EXPECT_EQ(twice.route.waypoints.size(), 2 * once.route.waypoints.size());
   EXPECT_NEAR(twice.route.Length(), 2 * once.route.Length(), 1e-6);
+  fs::remove(file);
+}
+
+}  // namespace
+}  // namespace galio
+
+namespace galio {
+namespace {
+
+TEST(Scenario, ASpeedProfileSlowsThePathWhereItSays) {
+  const std::string file =
+      WriteScenario("zones",
+                    "description: slow\nscene: industrial\nduration_s: 30\n"
+                    "speed_profile: [{from_m: 50, to_m: 100, speed_kmh: 9}]\n");
+  const Scenario s = LoadScenario(file);
+  const Scene scene = ScenarioScene(s);
+  ASSERT_EQ(scene.route.speed_zones.size(), 1u);
+  const ReferencePath path(scene.route, scene.route.speed_kmh / 3.6, PathFollowerConfig());
+  EXPECT_NEAR(path.Speed(75), 2.5, 1e-9);                           // 9 km/h inside the zone
+  EXPECT_NEAR(path.Speed(150), scene.route.speed_kmh / 3.6, 1e-9);  // cruise on the straight after
+  EXPECT_LT(path.Speed(45), scene.route.speed_kmh / 3.6);           // braking into it
   fs::remove(file);
 }
 
