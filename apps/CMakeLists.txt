@@ -11,5 +11,14 @@ target_link_libraries(galio_pipeline PUBLIC galio_estimator galio_drivers galio_
 file(GLOB GALIO_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
 list(REMOVE_ITEM GALIO_APP_SOURCES ${GALIO_PIPELINE_SOURCES})
 add_executable(galio ${GALIO_APP_SOURCES})
-target_link_libraries(galio PRIVATE galio_closed_loop galio_pipeline galio_sim galio_report
+target_link_libraries(galio PRIVATE galio_sweep galio_closed_loop galio_pipeline galio_sim galio_report
   CLI11::CLI11 galio_warnings)
+# What `galio sweep` records as the version of the runs' binary.
+find_package(Git QUIET)
+set(GALIO_COMMIT "")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short HEAD
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE GALIO_COMMIT
+    OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+endif()
+target_compile_definitions(galio PRIVATE GALIO_VERSION="${PROJECT_VERSION} ${GALIO_COMMIT}")

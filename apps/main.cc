@@ -15,6 +15,7 @@
 #include "apps/run_command.h"
 #include "apps/simulate_command.h"
 #include "apps/stream_command.h"
+#include "apps/sweep_command.h"
 #include "common/input_error.h"
 #include "common/stop_request.h"
 
@@ -38,6 +39,7 @@ int main(int argc, char** argv) {
   galio::AddStreamCommand(&app);
   galio::AddLiveCommand(&app);
   galio::AddDriveCommand(&app);
+  galio::AddSweepCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

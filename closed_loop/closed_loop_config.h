@@ -19,6 +19,7 @@ enum class SteeringPose {
 
 struct ClosedLoopConfig {
   SteeringPose pose = SteeringPose::kOnline;
+  bool use_gps = true;  // false: the LiDAR-inertial odometry alone (`galio estimate --no-gps`)
   // A revolution's estimate is published this long after its last firing: the time the
   // estimator takes on a vehicle computer (p99 about 25 ms here, docs/benchmarks.md), plus
   // the wait for the fixes and IMU samples it uses (the GNSS velocity within 50 ms after it).
@@ -47,6 +48,7 @@ struct ClosedLoopConfig {
             {"odometry", SteeringPose::kOdometry},
             {"truth", SteeringPose::kTruth}},
            "what the controller steers on: galio's output, its odometry alone, or the truth");
+    v.Bool("use_gps", &use_gps, "fuse the GPS (false: the LiDAR-inertial odometry alone)");
     v.Double("processing_s", &processing_s, "s", 0.07, 1.0,
              "a revolution's estimate is published this long after its last firing");
     v.Double("latency_s", &latency_s, "s", 0.015, 1.0,

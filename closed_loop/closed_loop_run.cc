@@ -140,7 +140,7 @@ PipelineOptions DrivePipelineOptions(const DriveRequest& r, const DatasetInfo& i
   o.name = "drive";
   o.quiet = r.quiet;
   o.write_map = r.write_map;
-  o.use_gps = true;
+  o.use_gps = r.config.closed_loop.use_gps;
   o.origin = info.origin;
   o.origin_on_road = true;  // the scene's origin is the route's start on the road
   return o;
@@ -268,6 +268,7 @@ void ClosedLoop::Sense(const SensorBatch& batch) {
   }
   for (const GnssEpochRecord& epoch : batch.gnss) {
     if (recorder_) recorder_->AddGnss(epoch);
+    if (!r_.config.closed_loop.use_gps) continue;
     for (const GnssFix& fix : DecodeEpochFixes(epoch.sentences, start_unix_)) feed_.AddFix(fix);
   }
 }
@@ -400,6 +401,9 @@ DriveSummary ClosedLoop::Finish(const StagedDirectory& run) {
   s.median_ms = p.median_ms;
   s.p99_ms = p.p99_ms;
   s.gps_aligned = p.gps_aligned;
+  s.gps_fixes = p.gps_fixes;
+  s.gps_used = p.gps_used;
+  s.gps_rejected = p.gps_rejected;
   s.clearance_min_m = clearance_.min_m();
   s.clearance_t = clearance_.closest_t();
   s.closest_obstacle = clearance_.closest();

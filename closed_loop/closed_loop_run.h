@@ -70,6 +70,7 @@ struct DriveSummary {
   int revolutions = 0, skipped_revolutions = 0;
   double median_ms = 0, p99_ms = 0;  // the estimator per revolution (wall clock)
   bool gps_aligned = false;
+  int gps_fixes = 0, gps_used = 0, gps_rejected = 0;
   // The closest approach to an obstacle [m] (<= 0: a collision), which and when.
   double clearance_min_m = 0, clearance_t = 0;
   std::string closest_obstacle;
