@@ -73,7 +73,8 @@ void Run(const SweepOptions& o) {
   const std::vector<SweepRun> runs = ExpandRuns(spec);
   PrepareOutput(o);
   ExecutorOptions ex;
-  ex.jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  ex.jobs =
+      o.jobs > 0 ? o.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   ex.galio = fs::read_symlink("/proc/self/exe").string();
   ex.out_dir = o.out_dir;
   ex.keep = o.keep;
@@ -112,8 +113,9 @@ void Run(const SweepOptions& o) {
   WriteSweepReport(o.out_dir, spec, runs, results);
   int not_ok = 0;
   for (const auto& [id, r] : results) not_ok += r.status != "ok";
-  std::printf("sweep %s: %zu of %zu runs finished, %d failed (%s/runs.csv, summary.csv, report.md)\n",
-              spec.name.c_str(), results.size() - not_ok, runs.size(), not_ok, o.out_dir.c_str());
+  std::printf(
+      "sweep %s: %zu of %zu runs finished, %d failed (%s/runs.csv, summary.csv, report.md)\n",
+      spec.name.c_str(), results.size() - not_ok, runs.size(), not_ok, o.out_dir.c_str());
   if (not_ok > 0) {
     throw std::runtime_error(std::to_string(not_ok) +
                              " runs failed (their status and log tail are in runs/ID/result.yaml; "
@@ -129,7 +131,8 @@ void AddSweepCommand(CLI::App* app) {
       "sweep", "Sensor-noise sweep: many simulated runs over parameter axes, seeds and scenes");
   cmd->add_option("spec", options->spec, "sweep specification (sweeps/*.yaml)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--out", options->out_dir, "the sweep's folder (runs.csv, summary.csv, report.md)");
+  cmd->add_option("--out", options->out_dir,
+                  "the sweep's folder (runs.csv, summary.csv, report.md)");
   cmd->add_option("--executor", options->executor, "where the runs go: local (this machine)")
       ->check(CLI::IsMember({"local"}))
       ->capture_default_str();

@@ -1,12 +1,11 @@
 #include "sweep/local_executor.h"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <fcntl.h>
 
 #include <chrono>
 #include <cstring>
@@ -110,8 +109,8 @@ RunResult CollectRun(const SweepSpec& spec, const SweepRun& run, const ExecutorO
   return r;
 }
 
-void RunLocally(const SweepSpec& spec, const std::vector<SweepRun>& runs,
-                const ExecutorOptions& o, const RunFinished& finished) {
+void RunLocally(const SweepSpec& spec, const std::vector<SweepRun>& runs, const ExecutorOptions& o,
+                const RunFinished& finished) {
   std::map<pid_t, Child> running;
   size_t next = 0;
   const auto stop_all = [&running] {
@@ -139,8 +138,7 @@ void RunLocally(const SweepSpec& spec, const std::vector<SweepRun>& runs,
       if (it == running.end()) continue;
       const Child child = it->second;
       running.erase(it);
-      const double wall =
-          std::chrono::duration<double>(Clock::now() - child.start).count();
+      const double wall = std::chrono::duration<double>(Clock::now() - child.start).count();
       // ru_maxrss is in kilobytes on Linux.
       finished(CollectRun(spec, child.run, o, status, wall, usage.ru_maxrss / 1024.0));
     }

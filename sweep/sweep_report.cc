@@ -11,8 +11,8 @@
 namespace galio {
 namespace {
 
-const Eigen::Vector3f kColours[] = {{0.1f, 0.3f, 0.8f}, {0.85f, 0.2f, 0.1f}, {0.1f, 0.6f, 0.2f},
-                                    {0.6f, 0.2f, 0.7f}};
+const Eigen::Vector3f kColours[] = {
+    {0.1f, 0.3f, 0.8f}, {0.85f, 0.2f, 0.1f}, {0.1f, 0.6f, 0.2f}, {0.6f, 0.2f, 0.7f}};
 
 // Per scene, the metric's median, p10 and p90 over the runs at each value of axis `a` (all
 // other axes pooled: on a grid, the figure shows the axis's marginal effect).
@@ -33,9 +33,9 @@ std::vector<PlotSeries> Bands(const SweepSpec& s, size_t a, const std::string& m
     }
     if (at.empty()) continue;
     PlotSeries median{s.scenes[si] + ": median", {}, {}, kColours[si % 4],
-                      PlotSeries::Style::kLine, 3.0};
-    PlotSeries p10{s.scenes[si] + ": p10-p90", {}, {}, kColours[si % 4], PlotSeries::Style::kLine,
-                   1.0};
+                      PlotSeries::Style::kLine,  3.0};
+    PlotSeries p10{s.scenes[si] + ": p10-p90", {}, {}, kColours[si % 4],
+                   PlotSeries::Style::kLine,   1.0};
     PlotSeries p90{"", {}, {}, kColours[si % 4], PlotSeries::Style::kLine, 1.0};
     for (const auto& [x, v] : at) {
       for (PlotSeries* p : {&median, &p10, &p90}) p->x.push_back(x);
@@ -50,8 +50,7 @@ std::vector<PlotSeries> Bands(const SweepSpec& s, size_t a, const std::string& m
 
 }  // namespace
 
-void WriteSweepReport(const std::string& out, const SweepSpec& s,
-                      const std::vector<SweepRun>& runs,
+void WriteSweepReport(const std::string& out, const SweepSpec& s, const std::vector<SweepRun>& runs,
                       const std::map<std::string, RunResult>& results) {
   std::filesystem::create_directories(out + "/figures");
   std::ofstream md(out + "/report.md");

@@ -17,8 +17,8 @@ struct RunResult {
   std::string id;
   std::string status = "ok";  // ok | failed (a non-zero exit) | crashed (a signal)
   int exit_code = 0;
-  double wall_s = 0;   // [s]
-  double peak_mb = 0;  // the run's peak resident memory [MB]
+  double wall_s = 0;                      // [s]
+  double peak_mb = 0;                     // the run's peak resident memory [MB]
   std::map<std::string, double> metrics;  // NaN where the run did not give one
   std::string log_tail;                   // the end of its output, for a failed run
 };

@@ -64,7 +64,8 @@ std::vector<SweepRun> ExpandRuns(const SweepSpec& s) {
     std::vector<double> values(s.axes.size(), 0.0);
     for (size_t d = 0; d < free.size(); ++d) values[free[d]] = s.axes[free[d]].values[points[p][d]];
     for (size_t i = 0; i < s.axes.size(); ++i) {
-      if (!s.axes[i].tied_to.empty()) values[i] = s.axes[i].factor * values[index_of[s.axes[i].tied_to]];
+      if (!s.axes[i].tied_to.empty())
+        values[i] = s.axes[i].factor * values[index_of[s.axes[i].tied_to]];
     }
     for (const std::string& scene : s.scenes) {
       for (const uint64_t seed : s.seeds) {

@@ -161,11 +161,21 @@ void CheckSettings(const SweepSpec& s, SpecMap* root) {
 }  // namespace
 
 const std::vector<std::string>& SweepMetricNames() {
-  static const std::vector<std::string> names = {
-      "ape_enu_mean_m", "ape_enu_max_m",      "ape_se3_mean_m",     "ape_se3_max_m",
-      "rpe_100m_pct",   "median_ms",          "p99_ms",             "diverged",
-      "gps_used",       "gps_rejected",       "cross_track_mean_m", "cross_track_max_m",
-      "localization_max_m", "completed",      "real_time_factor"};
+  static const std::vector<std::string> names = {"ape_enu_mean_m",
+                                                 "ape_enu_max_m",
+                                                 "ape_se3_mean_m",
+                                                 "ape_se3_max_m",
+                                                 "rpe_100m_pct",
+                                                 "median_ms",
+                                                 "p99_ms",
+                                                 "diverged",
+                                                 "gps_used",
+                                                 "gps_rejected",
+                                                 "cross_track_mean_m",
+                                                 "cross_track_max_m",
+                                                 "localization_max_m",
+                                                 "completed",
+                                                 "real_time_factor"};
   return names;
 }
 
@@ -222,7 +232,8 @@ SweepSpec LoadSweepSpec(const std::string& file) {
   }
   if (const YAML::Node set = root.Take("set")) {
     if (!set.IsMap()) root.Fail("set", "must be a map of parameter: value");
-    for (const auto& e : set) s.sets.push_back(e.first.as<std::string>() + "=" + e.second.as<std::string>());
+    for (const auto& e : set)
+      s.sets.push_back(e.first.as<std::string>() + "=" + e.second.as<std::string>());
   }
   s.metrics = root.Strings("metrics");
   if (s.metrics.empty()) s.metrics = {"ape_se3_mean_m", "rpe_100m_pct", "p99_ms", "diverged"};
