@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "common/params.h"
+#include "sweep/sweep_report.h"
 #include "sweep/sweep_results.h"
 #include "sweep/sweep_runs.h"
 #include "sweep/sweep_spec.h"
@@ -222,6 +223,38 @@ TEST(SweepCommand, AnotherSpecInTheSameFolderIsRefused) {
   EXPECT_NE(r.output.find("another sweep"), std::string::npos) << r.output;
   fs::remove_all(out);
   fs::remove(spec);
+}
+
+}  // namespace
+}  // namespace galio
+
+namespace galio {
+namespace {
+
+TEST(SweepReport, TwoFreeAxesGetAHeatMapPerMetricAndScene) {
+  const SweepSpec s = LoadSweepSpec(Spec("heat", R"(
+scenes: [block]
+seeds: [1, 2]
+axes:
+  sim.lidar.range_noise_m: {values: [0.01, 0.03]}
+  sim.lidar.dropout_probability: {values: [0.001, 0.1]}
+metrics: [ape_se3_mean_m]
+)"));
+  const std::vector<SweepRun> runs = ExpandRuns(s);
+  std::map<std::string, RunResult> results;
+  for (const SweepRun& r : runs) {
+    RunResult res;
+    res.id = r.id;
+    res.metrics["ape_se3_mean_m"] = r.values[0] + r.values[1] + 0.001 * r.seed;
+    results[r.id] = res;
+  }
+  const std::string out = Scratch("heat_out");
+  WriteSweepReport(out, s, runs, results);
+  EXPECT_TRUE(fs::exists(out + "/figures/heat-ape_se3_mean_m-block.png"));
+  EXPECT_TRUE(fs::exists(out + "/figures/ape_se3_mean_m-vs-sim.lidar.range_noise_m.png"));
+  const std::string md = ReadFile(out + "/report.md");
+  EXPECT_NE(md.find("heat-ape_se3_mean_m-block.png"), std::string::npos) << md;
+  fs::remove_all(out);
 }
 
 }  // namespace
