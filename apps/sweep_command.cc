@@ -15,6 +15,7 @@
 #include "apps/stop_signal.h"
 #include "common/params.h"
 #include "sweep/local_executor.h"
+#include "sweep/slurm_executor.h"
 #include "sweep/sweep_report.h"
 #include "sweep/sweep_results.h"
 #include "sweep/sweep_runs.h"
@@ -34,6 +35,7 @@ struct SweepOptions {
   std::string out_dir;
   std::string executor = "local";
   int jobs = 0;
+  SlurmOptions slurm;
   bool keep = false;
 };
 
@@ -95,7 +97,7 @@ void Run(const SweepOptions& o) {
   ProgressBar bar("sweep " + spec.name);
   const auto start = std::chrono::steady_clock::now();
   int finished = 0, failed = 0;
-  RunLocally(spec, todo, ex, [&](const RunResult& r) {
+  const RunFinished on_finished = [&](const RunResult& r) {
     results[r.id] = r;
     ++finished;
     if (r.status != "ok") ++failed;
@@ -106,7 +108,12 @@ void Run(const SweepOptions& o) {
     bar.Update(std::to_string(finished) + "/" + std::to_string(todo.size()) + ", " +
                    std::to_string(failed) + " failed, ETA " + Eta(eta),
                static_cast<double>(finished) / std::max<size_t>(1, todo.size()));
-  });
+  };
+  if (o.executor == "slurm") {
+    RunOnSlurm(spec, todo, ex, o.slurm, on_finished);
+  } else {
+    RunLocally(spec, todo, ex, on_finished);
+  }
   bar.Finish();
   WriteRunsCsv(o.out_dir + "/runs.csv", spec, runs, results);
   WriteSummaryCsv(o.out_dir + "/summary.csv", spec, runs, results);
@@ -133,11 +140,19 @@ void AddSweepCommand(CLI::App* app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", options->out_dir,
                   "the sweep's folder (runs.csv, summary.csv, report.md)");
-  cmd->add_option("--executor", options->executor, "where the runs go: local (this machine)")
-      ->check(CLI::IsMember({"local"}))
+  cmd->add_option("--executor", options->executor,
+                  "where the runs go: local (this machine) or slurm (a job array; --out on a "
+                  "folder every node sees)")
+      ->check(CLI::IsMember({"local", "slurm"}))
       ->capture_default_str();
-  cmd->add_option("--jobs", options->jobs, "concurrent runs (default: the number of cores)")
-      ->check(CLI::Range(0, 1024));
+  cmd->add_option("--jobs", options->jobs,
+                  "concurrent runs (default: the number of cores; slurm: the array's throttle)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--partition", options->slurm.partition, "slurm: the partition");
+  cmd->add_option("--time", options->slurm.time, "slurm: time per task (sbatch --time)")
+      ->capture_default_str();
+  cmd->add_option("--mem", options->slurm.mem, "slurm: memory per task (sbatch --mem)")
+      ->capture_default_str();
   cmd->add_flag("--keep", options->keep, "keep each run's files (its drive's outputs and log)");
   cmd->callback([options] {
     const InterruptOnSignal interrupt;

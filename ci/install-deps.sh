@@ -18,7 +18,8 @@ packages=(
   libpcap-dev            # reading and writing VLP-16 pcap captures
   libpng-dev             # writing the PNG figures
   libcairo2-dev fonts-dejavu-core  # text, axes and anti-aliased lines of the report figures
-  time                   # peak memory in the benchmarks (/usr/bin/time -v)
+  time                   # peak memory in the benchmarks (/usr/bin/time -v) and of Slurm sweep tasks
+  slurm-wlm munge        # galio sweep --executor slurm, and its test on a single-node cluster
   clang                  # libFuzzer targets of the device parsers (ci/fuzz.sh, run by CI)
   clang-format-14        # the tree's formatting, checked by CI (ci/format.sh --check)
   python3                # ci/long_functions.py, the function-length check CI runs

@@ -22,6 +22,7 @@
 #include "sweep/sweep_runs.h"
 #include "sweep/sweep_spec.h"
 #include "tests/cli_runner.h"
+#include "tests/slurm_cluster.h"
 
 namespace galio {
 namespace {
@@ -255,6 +256,38 @@ metrics: [ape_se3_mean_m]
   const std::string md = ReadFile(out + "/report.md");
   EXPECT_NE(md.find("heat-ape_se3_mean_m-block.png"), std::string::npos) << md;
   fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace galio
+
+namespace galio {
+namespace {
+
+// The same sweep through a real Slurm job array (a single-node cluster the test starts) gives
+// the local executor's runs.csv.
+TEST(SlurmSweep, TheJobArrayGivesTheLocalRunsCsv) {
+  test::SlurmCluster cluster;
+  ASSERT_TRUE(cluster.error().empty()) << cluster.error();
+  const std::string spec = Spec("slurm", R"(
+description: the Slurm test sweep
+scenes: [industrial, block]
+seeds: [1, 2]
+duration_s: 6
+run: estimate_no_gps
+axes:
+  sim.lidar.range_noise_m: {values: [0.01, 0.05]}
+metrics: [ape_se3_mean_m, ape_se3_max_m, diverged, gps_used]
+)");
+  const std::string local = Scratch("slurm_local"), slurm = Scratch("slurm_array");
+  const test_cli::Result a = test_cli::Galio("sweep " + spec + " --out " + local + " --jobs 2");
+  ASSERT_EQ(a.status, 0) << a.output;
+  const test_cli::Result b =
+      test_cli::Galio("sweep " + spec + " --out " + slurm + " --executor slurm --jobs 2");
+  ASSERT_EQ(b.status, 0) << b.output;
+  EXPECT_EQ(Measured(slurm + "/runs.csv"), Measured(local + "/runs.csv"));
+  EXPECT_TRUE(fs::exists(slurm + "/slurm/task.sh"));
+  for (const std::string& p : {spec, local, slurm}) fs::remove_all(p);
 }
 
 }  // namespace
