@@ -3,8 +3,8 @@
 #include <sys/wait.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -47,7 +47,8 @@ std::string TaskScript(const std::string& ids, const std::string& runs_dir) {
          "id=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " +
          Quote(ids) + ")\n" + "dir=" + Quote(runs_dir) +
          "/\"$id\"\n"
-         "/usr/bin/time -o \"$dir/time.txt\" -f '%e %M' bash \"$dir/command.sh\" > \"$dir/log.txt\" "
+         "/usr/bin/time -o \"$dir/time.txt\" -f '%e %M' bash \"$dir/command.sh\" > "
+         "\"$dir/log.txt\" "
          "2>&1\n"
          "code=$?\n"
          "echo \"$code $(cat \"$dir/time.txt\" 2>/dev/null)\" > \"$dir/exit.tmp\"\n"
@@ -56,9 +57,8 @@ std::string TaskScript(const std::string& ids, const std::string& runs_dir) {
 
 }  // namespace
 
-void RunOnSlurm(const SweepSpec& spec, const std::vector<SweepRun>& runs,
-                const ExecutorOptions& o, const SlurmOptions& slurm,
-                const RunFinished& finished) {
+void RunOnSlurm(const SweepSpec& spec, const std::vector<SweepRun>& runs, const ExecutorOptions& o,
+                const SlurmOptions& slurm, const RunFinished& finished) {
   if (runs.empty()) return;
   const fs::path dir = fs::path(o.out_dir) / "slurm";
   fs::create_directories(dir);
@@ -78,10 +78,10 @@ void RunOnSlurm(const SweepSpec& spec, const std::vector<SweepRun>& runs,
   const std::string script = (dir / "task.sh").string();
   WriteFileAtomically(script, TaskScript(ids, (fs::path(o.out_dir) / "runs").string()));
   const int throttle = slurm.throttle > 0 ? slurm.throttle : o.jobs;
-  std::string submit = "sbatch --parsable --job-name=galio-sweep --array=0-" +
-                       std::to_string(runs.size() - 1) + "%" + std::to_string(throttle) +
-                       " --output=" + Quote((dir / "%A_%a.out").string()) + " --time=" +
-                       Quote(slurm.time) + " --mem=" + Quote(slurm.mem) + " --cpus-per-task=1";
+  std::string submit =
+      "sbatch --parsable --job-name=galio-sweep --array=0-" + std::to_string(runs.size() - 1) +
+      "%" + std::to_string(throttle) + " --output=" + Quote((dir / "%A_%a.out").string()) +
+      " --time=" + Quote(slurm.time) + " --mem=" + Quote(slurm.mem) + " --cpus-per-task=1";
   if (!slurm.partition.empty()) submit += " --partition=" + Quote(slurm.partition);
   const std::string job = Run(submit + " " + Quote(script));
   const std::string job_id = job.substr(0, job.find_first_of(";\n"));
@@ -115,8 +115,8 @@ void RunOnSlurm(const SweepSpec& spec, const std::vector<SweepRun>& runs,
         RunResult result = CollectRun(spec, r, o, status, wall, peak_kb / 1024.0);
         if (code < 0) {
           result.status = "failed";
-          result.log_tail = "slurm: the task of job " + job_id + " ended without a result\n" +
-                            result.log_tail;
+          result.log_tail =
+              "slurm: the task of job " + job_id + " ended without a result\n" + result.log_tail;
           WriteRunResult(RunResultPath(o, r), result);
         }
         finished(result);

@@ -14,7 +14,7 @@
 namespace galio {
 
 struct SlurmOptions {
-  std::string partition;        // "": the cluster's default
+  std::string partition;         // "": the cluster's default
   std::string time = "1:00:00";  // per task (sbatch --time)
   std::string mem = "4G";        // per task (sbatch --mem)
   int throttle = 0;              // tasks at once (0: ExecutorOptions::jobs)

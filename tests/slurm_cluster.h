@@ -22,7 +22,8 @@ namespace galio::test {
 
 class SlurmCluster {
  public:
-  SlurmCluster() : dir_(std::filesystem::temp_directory_path() / ("galio_slurm_" + std::to_string(getpid()))) {
+  SlurmCluster()
+      : dir_(std::filesystem::temp_directory_path() / ("galio_slurm_" + std::to_string(getpid()))) {
     namespace fs = std::filesystem;
     fs::remove_all(dir_);
     for (const char* sub : {"munge", "ctld", "d", "log"}) fs::create_directories(dir_ / sub);
@@ -30,8 +31,8 @@ class SlurmCluster {
       error_ = "not root: slurmd and munged need root here";
       return;
     }
-    for (const char* tool : {"/usr/sbin/munged", "/usr/sbin/slurmctld", "/usr/sbin/slurmd",
-                             "/usr/bin/sbatch"}) {
+    for (const char* tool :
+         {"/usr/sbin/munged", "/usr/sbin/slurmctld", "/usr/sbin/slurmd", "/usr/bin/sbatch"}) {
       if (!fs::exists(tool)) {
         error_ = std::string(tool) + " is missing (ci/install-deps.sh installs slurm-wlm, munge)";
         return;
@@ -47,8 +48,8 @@ class SlurmCluster {
     }
     fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write);
     const std::string socket = (dir_ / "munge/munge.socket").string();
-    Start({"/usr/sbin/munged", "--foreground", "--force", "--key-file=" + key,
-           "--socket=" + socket, "--pid-file=" + (dir_ / "munge/munged.pid").string(),
+    Start({"/usr/sbin/munged", "--foreground", "--force", "--key-file=" + key, "--socket=" + socket,
+           "--pid-file=" + (dir_ / "munge/munged.pid").string(),
            "--log-file=" + (dir_ / "munge/munged.log").string(),
            "--seed-file=" + (dir_ / "munge/seed").string()});
     WriteConfig(socket);
@@ -98,9 +99,8 @@ class SlurmCluster {
   }
 
   void Start(std::vector<std::string> args) {
-    const std::string log = (dir_ / "log" / (std::filesystem::path(args[0]).filename().string() +
-                                             ".out"))
-                                .string();
+    const std::string log =
+        (dir_ / "log" / (std::filesystem::path(args[0]).filename().string() + ".out")).string();
     const pid_t pid = fork();
     if (pid == 0) {
       std::freopen(log.c_str(), "w", stdout);
