@@ -82,17 +82,17 @@ void Run(const SweepOptions& o) {
   ex.keep = o.keep;
   // Resume: finished runs are kept; failed ones and missing ones are (re)made.
   std::map<std::string, RunResult> results;
-  std::vector<SweepRun> todo;
+  std::vector<SweepRun> to_run;
   for (const SweepRun& r : runs) {
     const std::optional<RunResult> done = ReadRunResult(RunResultPath(ex, r));
     if (done && done->status == "ok") {
       results[r.id] = *done;
     } else {
-      todo.push_back(r);
+      to_run.push_back(r);
     }
   }
   std::printf("sweep %s: %zu runs, %zu finished before, %zu to run on %d jobs\n", spec.name.c_str(),
-              runs.size(), results.size(), todo.size(), ex.jobs);
+              runs.size(), results.size(), to_run.size(), ex.jobs);
   std::fflush(stdout);
   ProgressBar bar("sweep " + spec.name);
   const auto start = std::chrono::steady_clock::now();
@@ -104,15 +104,15 @@ void Run(const SweepOptions& o) {
     WriteRunsCsv(o.out_dir + "/runs.csv", spec, runs, results);
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double eta = elapsed / finished * (static_cast<double>(todo.size()) - finished);
-    bar.Update(std::to_string(finished) + "/" + std::to_string(todo.size()) + ", " +
+    const double eta = elapsed / finished * (static_cast<double>(to_run.size()) - finished);
+    bar.Update(std::to_string(finished) + "/" + std::to_string(to_run.size()) + ", " +
                    std::to_string(failed) + " failed, ETA " + Eta(eta),
-               static_cast<double>(finished) / std::max<size_t>(1, todo.size()));
+               static_cast<double>(finished) / std::max<size_t>(1, to_run.size()));
   };
   if (o.executor == "slurm") {
-    RunOnSlurm(spec, todo, ex, o.slurm, on_finished);
+    RunOnSlurm(spec, to_run, ex, o.slurm, on_finished);
   } else {
-    RunLocally(spec, todo, ex, on_finished);
+    RunLocally(spec, to_run, ex, on_finished);
   }
   bar.Finish();
   WriteRunsCsv(o.out_dir + "/runs.csv", spec, runs, results);

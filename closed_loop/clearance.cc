@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "closed_loop/localization_output.h"
+
 namespace galio {
 namespace {
 
@@ -64,17 +66,17 @@ double Clearance::Distance(const Footprint& car, const Footprint& o) {
   if (o.half.isZero()) return PointToRectangle(o.center, car.center, car.yaw, car.half) - o.radius;
   // Two rectangles: apart, the distance is the smallest from a corner of one to the other, and
   // a corner inside the other means they overlap.
+  const std::vector<Eigen::Vector2d> corners_a = Corners(car.center, car.yaw, car.half);
+  const std::vector<Eigen::Vector2d> corners_b = Corners(o.center, o.yaw, o.half);
   double d = 1e9;
-  for (const Eigen::Vector2d& p : Corners(car.center, car.yaw, car.half)) {
+  for (const Eigen::Vector2d& p : corners_a) {
     d = std::min(d, PointToRectangle(p, o.center, o.yaw, o.half));
   }
-  for (const Eigen::Vector2d& p : Corners(o.center, o.yaw, o.half)) {
+  for (const Eigen::Vector2d& p : corners_b) {
     d = std::min(d, PointToRectangle(p, car.center, car.yaw, car.half));
   }
   if (d <= 0) return d;
   // They can also cross with no corner inside (a plus sign): the separating-axis test finds it.
-  const auto corners_a = Corners(car.center, car.yaw, car.half);
-  const auto corners_b = Corners(o.center, o.yaw, o.half);
   for (const double yaw : {car.yaw, car.yaw + M_PI / 2, o.yaw, o.yaw + M_PI / 2}) {
     const Eigen::Vector2d axis(std::cos(yaw), std::sin(yaw));
     double a_lo = 1e18, a_hi = -1e18, b_lo = 1e18, b_hi = -1e18;
@@ -92,9 +94,8 @@ double Clearance::Distance(const Footprint& car, const Footprint& o) {
 }
 
 double Clearance::Add(double t, const Eigen::Isometry3d& T_world_body) {
-  const Eigen::Matrix3d R = T_world_body.rotation();
   Footprint car;
-  car.yaw = std::atan2(R(1, 0), R(0, 0));
+  car.yaw = YawOf(T_world_body);
   car.center = T_world_body.translation().head<2>() + Rotate(car.yaw, body_center_);
   car.half = body_half_;
   const double car_reach = car.half.norm();

@@ -10,10 +10,7 @@
 namespace galio {
 namespace {
 
-double YawDeg(const Eigen::Isometry3d& T) {
-  const Eigen::Matrix3d R = T.rotation();
-  return RadToDeg(std::atan2(R(1, 0), R(0, 0)));
-}
+double YawDeg(const Eigen::Isometry3d& T) { return RadToDeg(YawOf(T)); }
 
 const char* PoseName(SteeringPose p) {
   switch (p) {

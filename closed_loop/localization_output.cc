@@ -5,11 +5,14 @@
 
 namespace galio {
 
-Eigen::Isometry3d Levelled(const Eigen::Isometry3d& T) {
+double YawOf(const Eigen::Isometry3d& T) {
   const Eigen::Matrix3d R = T.rotation();
+  return std::atan2(R(1, 0), R(0, 0));
+}
+
+Eigen::Isometry3d Levelled(const Eigen::Isometry3d& T) {
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
-  out.linear() =
-      Eigen::AngleAxisd(std::atan2(R(1, 0), R(0, 0)), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  out.linear() = Eigen::AngleAxisd(YawOf(T), Eigen::Vector3d::UnitZ()).toRotationMatrix();
   out.translation() = T.translation();
   return out;
 }

@@ -63,6 +63,8 @@ class LocalizationOutput {
   NavState propagated_;  // published_.front() propagated to the last sample handed out
 };
 
+// The heading of a pose's x axis about the vertical [rad], from +x (east) counter-clockwise.
+double YawOf(const Eigen::Isometry3d& T);
 // The yaw-and-position part of a pose (its roll and pitch dropped).
 Eigen::Isometry3d Levelled(const Eigen::Isometry3d& T);
 

@@ -16,10 +16,10 @@ namespace {
 constexpr double kLongest = 1e5;  // [s] bound on times in a scenario
 
 // The `set:` map as key=value assignments, each checked on a DriveConfig.
-std::vector<std::string> ReadSets(const std::string& file, DriveConfig* config) {
+std::vector<std::string> ReadSets(const YAML::Node& set, const std::string& file,
+                                  DriveConfig* config) {
   std::vector<std::string> sets;
-  const YAML::Node set = YAML::LoadFile(file)["set"];
-  if (!set) return sets;
+  if (!set || set.IsNull()) return sets;  // absent (SceneYaml gives a null node then)
   if (!set.IsMap()) throw ConfigError(file + ": set: must be a map of parameter: value");
   ParamSet params = ParamSet::Of(config);
   for (const auto& entry : set) {
@@ -182,8 +182,7 @@ Scenario LoadScenario(const std::string& file) {
   if (root.Has("laps") && s.duration_s > 0) root.Fail("laps", "give duration_s or laps, not both");
   s.laps = static_cast<int>(root.Double("laps", 1, 1, 20));
   DriveConfig config;
-  root.Map("set");  // read below as a map of any parameter
-  s.sets = ReadSets(file, &config);
+  s.sets = ReadSets(root.Raw("set"), file, &config);
   const std::string start = root.String("start_time_utc", "");
   if (!start.empty()) {
     try {

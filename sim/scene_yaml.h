@@ -71,6 +71,10 @@ class SceneYaml {
   SceneYaml Map(const std::string& key);
   std::vector<SceneYaml> List(const std::string& key);
 
+  // The value of a key as it is (an empty node when absent), for maps whose keys are not known
+  // in advance (a scenario's `set:` of any parameter); the key counts as read.
+  YAML::Node Raw(const std::string& key) { return Take(key, false); }
+
   // Throws for the first key of this map that was never read.
   void Finish() const;
 
