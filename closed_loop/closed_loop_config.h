@@ -17,6 +17,34 @@ enum class SteeringPose {
   kTruth,     // the true pose: the reference drive that shows the estimator's share
 };
 
+// The LiDAR-IMU extrinsic the estimator is given, wrong by a rotation about one IMU axis and a
+// lever-arm offset: the miscalibration a sweep or a scenario studies. The simulator keeps the
+// true extrinsic (sim.extrinsics); only what the estimator is told changes.
+enum class ErrorAxis { kRoll, kPitch, kYaw };
+
+struct ExtrinsicError {
+  double rotation_deg = 0;                            // [deg] about `axis` of the IMU frame
+  ErrorAxis axis = ErrorAxis::kYaw;                   // roll x, pitch y, yaw z
+  Eigen::Vector3d lever_m = Eigen::Vector3d::Zero();  // added to the translation [m]
+
+  bool any() const { return rotation_deg != 0 || !lever_m.isZero(); }
+  Eigen::Vector3d axis_vector() const {
+    return axis == ErrorAxis::kRoll    ? Eigen::Vector3d::UnitX()
+           : axis == ErrorAxis::kPitch ? Eigen::Vector3d::UnitY()
+                                       : Eigen::Vector3d::UnitZ();
+  }
+
+  template <class V>
+  void VisitParams(V& v) {
+    v.Double("rotation_deg", &rotation_deg, "deg", -30, 30,
+             "the estimator's LiDAR-IMU rotation is wrong by this");
+    v.Enum("axis", &axis,
+           {{"roll", ErrorAxis::kRoll}, {"pitch", ErrorAxis::kPitch}, {"yaw", ErrorAxis::kYaw}},
+           "the IMU axis of that rotation error");
+    v.Vec3("lever_m", &lever_m, "m", "added to the LiDAR translation the estimator is given");
+  }
+};
+
 struct ClosedLoopConfig {
   SteeringPose pose = SteeringPose::kOnline;
   bool use_gps = true;  // false: the LiDAR-inertial odometry alone (`galio estimate --no-gps`)
@@ -40,6 +68,7 @@ struct ClosedLoopConfig {
   // Added to the estimate in the route frame before the controller sees it (tests of the
   // loop: a known offset of the estimate must move the driven path by the same amount).
   Eigen::Vector3d output_offset_m = Eigen::Vector3d::Zero();  // [m] x forward, y left at start
+  ExtrinsicError extrinsic_error;  // what the estimator is told of the LiDAR-IMU extrinsic
 
   template <class V>
   void VisitParams(V& v) {
@@ -61,6 +90,7 @@ struct ClosedLoopConfig {
              "after a safe stop, the drive ends once the car has stood this long");
     v.Vec3("output_offset_m", &output_offset_m, "m",
            "test only: offset added to the estimate in the route frame");
+    v.Group("extrinsic_error", &extrinsic_error);
   }
 };
 

@@ -26,6 +26,7 @@
 #include "drivers/files/staged_directory.h"
 #include "drivers/files/tum_io.h"
 #include "evaluation/trajectory_metrics.h"
+#include "sensor_models/gnss/fix_error_stats.h"
 #include "sensor_models/gnss/utc_time.h"
 #include "sim/dataset_meta.h"
 #include "sim/drive_recorder.h"
@@ -47,15 +48,13 @@ struct World {
   LocalEnu origin;
 };
 
-// The LiDAR-IMU extrinsic the estimator is given: the true one, or wrong as the scenario says.
+// The LiDAR-IMU extrinsic the estimator is given: the true one, or wrong as configured.
 Eigen::Isometry3d GivenExtrinsic(const DriveRequest& r) {
   Eigen::Isometry3d T = r.config.sim.extrinsics.T_imu_lidar();
-  if (r.extrinsic_error) {
-    const ExtrinsicError& e = *r.extrinsic_error;
-    T.linear() =
-        Eigen::AngleAxisd(DegToRad(e.rotation_deg), e.axis).toRotationMatrix() * T.linear();
-    T.translation() += e.lever_m;
-  }
+  const ExtrinsicError& e = r.config.closed_loop.extrinsic_error;
+  T.linear() =
+      Eigen::AngleAxisd(DegToRad(e.rotation_deg), e.axis_vector()).toRotationMatrix() * T.linear();
+  T.translation() += e.lever_m;
   return T;
 }
 
@@ -198,6 +197,9 @@ class ClosedLoop {
   DeviceFaults faults_;
   DriveTraces traces_;
   std::optional<DriveRecorder> recorder_;
+  // What the receiver reported, against the truth: the study of GPS quality reads it.
+  FixErrorStats fix_errors_;
+  int satellites_used_ = 0, satellites_nlos_ = 0;
 
   int next_revolution_ = 0;
   std::optional<LidarScan> pending_scan_;  // ray-cast, waiting for its IMU
@@ -268,6 +270,9 @@ void ClosedLoop::Sense(const SensorBatch& batch) {
   }
   for (const GnssEpochRecord& epoch : batch.gnss) {
     if (recorder_) recorder_->AddGnss(epoch);
+    if (epoch.valid) fix_errors_.Add(epoch.antenna_fix_enu, epoch.antenna_true_enu);
+    satellites_used_ += epoch.satellites_used;
+    satellites_nlos_ += epoch.satellites_nlos;
     if (!r_.config.closed_loop.use_gps) continue;
     for (const GnssFix& fix : DecodeEpochFixes(epoch.sentences, start_unix_)) feed_.AddFix(fix);
   }
@@ -404,6 +409,9 @@ DriveSummary ClosedLoop::Finish(const StagedDirectory& run) {
   s.gps_fixes = p.gps_fixes;
   s.gps_used = p.gps_used;
   s.gps_rejected = p.gps_rejected;
+  s.gps_error = fix_errors_.Summarize();
+  s.gps_nlos_pct = satellites_used_ > 0 ? 100.0 * satellites_nlos_ / satellites_used_
+                                        : std::numeric_limits<double>::quiet_NaN();
   s.clearance_min_m = clearance_.min_m();
   s.clearance_t = clearance_.closest_t();
   s.closest_obstacle = clearance_.closest();
@@ -447,7 +455,7 @@ DriveRequest ScenarioRequest(const Scenario& s) {
   r.write_map = false;
   r.scenario = &s;
   r.faults = s.faults;
-  r.extrinsic_error = s.extrinsic_error;
+  if (s.extrinsic_error) r.config.closed_loop.extrinsic_error = *s.extrinsic_error;
   ParamSet params = ParamSet::Of(&r.config);
   for (const std::string& set : s.sets) params.SetAssignment(set);
   return r;

@@ -25,6 +25,7 @@
 #include "closed_loop/closed_loop_config.h"
 #include "closed_loop/scenario.h"
 #include "common/run_events.h"
+#include "sensor_models/gnss/fix_error_stats.h"
 
 namespace galio {
 
@@ -39,11 +40,10 @@ struct DriveRequest {
   bool write_map = true;
   bool quiet = false;
   int threads = 1;  // ray-casting threads (the drive does not depend on it)
-  // From a scenario: its traffic and laps (nullptr: the scene as it is), the devices' faults,
-  // and the wrong extrinsic the estimator is given.
+  // From a scenario: its traffic and laps (nullptr: the scene as it is) and the devices'
+  // faults. (A wrong extrinsic is config.closed_loop.extrinsic_error.)
   const Scenario* scenario = nullptr;
   std::vector<DeviceFault> faults;
-  std::optional<ExtrinsicError> extrinsic_error;
 };
 
 // One device fault and what the estimator reported of it: the first of its events (the kinds
@@ -71,6 +71,10 @@ struct DriveSummary {
   double median_ms = 0, p99_ms = 0;  // the estimator per revolution (wall clock)
   bool gps_aligned = false;
   int gps_fixes = 0, gps_used = 0, gps_rejected = 0;
+  // The receiver's valid fixes against the true antenna (CEP, p95), and the share of the
+  // satellites in its fixes received only by a reflection [%] (NaN: none used).
+  FixErrorSummary gps_error;
+  double gps_nlos_pct = 0;
   // The closest approach to an obstacle [m] (<= 0: a collision), which and when.
   double clearance_min_m = 0, clearance_t = 0;
   std::string closest_obstacle;

@@ -105,9 +105,12 @@ void WriteDriveJson(const std::string& path, const DriveRequest& r, const DriveS
   std::fprintf(f,
                "  \"revolutions\": %d,\n  \"skipped_revolutions\": %d,\n  \"median_ms\": %.2f,\n"
                "  \"p99_ms\": %.2f,\n  \"gps_aligned\": %s,\n  \"gps_fixes\": %d,\n"
-               "  \"gps_used\": %d,\n  \"gps_rejected\": %d\n}\n",
+               "  \"gps_used\": %d,\n  \"gps_rejected\": %d,\n",
                s.revolutions, s.skipped_revolutions, s.median_ms, s.p99_ms,
                s.gps_aligned ? "true" : "false", s.gps_fixes, s.gps_used, s.gps_rejected);
+  std::fprintf(f, "  \"gps_cep_m\": %s,\n  \"gps_p95_m\": %s,\n  \"gps_nlos_pct\": %s\n}\n",
+               JsonNumber(s.gps_error.cep_m).c_str(), JsonNumber(s.gps_error.p95_m).c_str(),
+               JsonNumber(s.gps_nlos_pct).c_str());
   const bool ok = std::ferror(f) == 0;
   if (std::fclose(f) != 0 || !ok) throw std::runtime_error("write failed for '" + path + "'");
 }

@@ -74,9 +74,9 @@ ExtrinsicError ReadExtrinsicError(SceneYaml y) {
   e.rotation_deg = y.RequiredDouble("rotation_deg", -30, 30);
   const std::string axis = y.String("axis", "yaw");
   if (axis == "roll") {
-    e.axis = Eigen::Vector3d::UnitX();
+    e.axis = ErrorAxis::kRoll;
   } else if (axis == "pitch") {
-    e.axis = Eigen::Vector3d::UnitY();
+    e.axis = ErrorAxis::kPitch;
   } else if (axis != "yaw") {
     y.Fail("axis", "'" + axis + "' is not roll, pitch or yaw");
   }

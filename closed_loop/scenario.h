@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "closed_loop/closed_loop_config.h"
 #include "sim/device_faults.h"
 #include "sim/scene.h"
 #include "sim/scene_yaml.h"
@@ -25,13 +26,6 @@ struct PassCriteria {
   std::optional<double> route_fraction_min;
   std::optional<double> clearance_min_m;  // closest approach to any obstacle at least this
   std::optional<bool> detects_faults;     // every device fault shows in the estimator's events
-};
-
-// The LiDAR-IMU extrinsic the estimator is given, wrong by a rotation about one IMU axis.
-struct ExtrinsicError {
-  double rotation_deg = 0;
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();    // "roll" x, "pitch" y, "yaw" z
-  Eigen::Vector3d lever_m = Eigen::Vector3d::Zero();  // added to the translation [m]
 };
 
 struct Scenario {

@@ -9,6 +9,8 @@
 namespace galio {
 namespace {
 
+const char kVec3Range[] = "[x, y, z]";  // how a vector parameter shows its range
+
 std::string Trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos) return "";
@@ -148,7 +150,7 @@ void ParamSet::AddChoice(const std::string& key, const std::vector<std::string>&
 void ParamSet::Vec3(const std::string& key, Eigen::Vector3d* value, const std::string& unit,
                     const std::string& doc) {
   const std::string full = FullKey(key);
-  Entry e{full, unit, doc, "[x, y, z]", {}, {}};
+  Entry e{full, unit, doc, kVec3Range, {}, {}};
   e.set = [full, value](const std::string& text) {
     std::string t = Trim(text);
     if (!t.empty() && t.front() == '[' && t.back() == ']') t = t.substr(1, t.size() - 2);
@@ -172,8 +174,24 @@ void ParamSet::Vec3(const std::string& key, Eigen::Vector3d* value, const std::s
 
 void ParamSet::Set(const std::string& key, const std::string& value) {
   const auto it = entries_.find(key);
-  if (it == entries_.end()) throw ConfigError("unknown parameter '" + key + "'");
-  it->second.set(value);
+  if (it != entries_.end()) return it->second.set(value);
+  // One component of a vector, `key.x` (a sweep's axis is a number): the other two kept.
+  const size_t dot = key.rfind('.');
+  const std::string base = dot == std::string::npos ? "" : key.substr(0, dot);
+  const std::string axis = dot == std::string::npos ? "" : key.substr(dot + 1);
+  const auto vec = entries_.find(base);
+  if (vec == entries_.end() || vec->second.range != kVec3Range ||
+      (axis != "x" && axis != "y" && axis != "z")) {
+    throw ConfigError("unknown parameter '" + key + "'");
+  }
+  std::string now = vec->second.get();
+  now = now.substr(1, now.size() - 2);
+  std::vector<std::string> parts;
+  std::stringstream ss(now);
+  std::string item;
+  while (std::getline(ss, item, ',')) parts.push_back(item);
+  parts[static_cast<size_t>(axis[0] - 'x')] = value;
+  vec->second.set(parts[0] + "," + parts[1] + "," + parts[2]);
 }
 
 void ParamSet::SetAssignment(const std::string& assignment) {

@@ -85,7 +85,8 @@ class ParamSet {
     prefixes_.pop_back();
   }
 
-  // Sets one parameter from text; throws ConfigError for unknown keys or bad values.
+  // Sets one parameter from text; throws ConfigError for unknown keys or bad values. A vector's
+  // component is a key of its own (`extrinsics.lidar_translation_m.z=0.6`).
   void Set(const std::string& key, const std::string& value);
   // Parses "key=value" as given on the command line.
   void SetAssignment(const std::string& assignment);

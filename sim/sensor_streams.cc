@@ -66,6 +66,10 @@ void GnssStream::EmitUntil(const Se3Spline& truth, bool complete, const RayQuery
     r.valid = epoch.valid;
     r.antenna_fix_enu = epoch.antenna_fix_enu;
     r.antenna_true_enu = epoch.antenna_true_enu;
+    for (const SatObs& sat : epoch.sats) {
+      r.satellites_used += sat.used;
+      r.satellites_nlos += sat.used && sat.nlos;
+    }
     out->push_back(std::move(r));
   }
 }

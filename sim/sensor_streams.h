@@ -47,6 +47,8 @@ struct GnssEpochRecord {
   bool valid = false;                                          // the receiver had a fix
   Eigen::Vector3d antenna_fix_enu = Eigen::Vector3d::Zero();   // [m] when valid
   Eigen::Vector3d antenna_true_enu = Eigen::Vector3d::Zero();  // [m]
+  int satellites_used = 0;                                     // in the fix
+  int satellites_nlos = 0;  // of those, received only by a reflection (the truth's knowledge)
 };
 
 class GnssStream {

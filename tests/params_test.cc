@@ -63,6 +63,19 @@ TEST(Params, SetsNestedValues) {
   EXPECT_DOUBLE_EQ(o.inner.offset_m.y(), -1.0);
 }
 
+TEST(Params, SetsOneComponentOfAVectorKeepingTheOthers) {
+  Outer o;
+  ParamSet p = ParamSet::Of(&o);
+  p.Set("inner.offset_m.y", "0.125");
+  p.SetAssignment("inner.offset_m.z=-7.5");
+  EXPECT_DOUBLE_EQ(o.inner.offset_m.x(), 1.0);
+  EXPECT_DOUBLE_EQ(o.inner.offset_m.y(), 0.125);
+  EXPECT_DOUBLE_EQ(o.inner.offset_m.z(), -7.5);
+  EXPECT_THROW(p.Set("inner.offset_m.w", "1"), ConfigError);
+  EXPECT_THROW(p.Set("inner.rate_hz.x", "1"), ConfigError);
+  EXPECT_THROW(p.Set("inner.offset_m.x", "abc"), ConfigError);
+}
+
 TEST(Params, RejectsBadInputNamingTheKey) {
   Outer o;
   ParamSet p = ParamSet::Of(&o);

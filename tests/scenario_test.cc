@@ -78,7 +78,7 @@ pass: {completes: true, cross_track_max_m: 0.5}
   EXPECT_DOUBLE_EQ(s.faults[0].jump_m, 80);
   EXPECT_EQ(s.faults[1].kind, DeviceFaultKind::kImuBiasStep);
   ASSERT_TRUE(s.extrinsic_error);
-  EXPECT_TRUE(s.extrinsic_error->axis.isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_EQ(s.extrinsic_error->axis, ErrorAxis::kPitch);
   EXPECT_TRUE(s.pass.completes && *s.pass.completes);
   EXPECT_TRUE(s.pass.cross_track_max_m && *s.pass.cross_track_max_m == 0.5);
   EXPECT_FALSE(s.pass.no_collision);
