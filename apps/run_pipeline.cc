@@ -145,7 +145,9 @@ void RunPipeline::SetStartHeight(const LidarScan& scan) {
     // start point on the road its height is the IMU's above the road.
     std::optional<double> h;
     if (options_.origin_on_road) h = ImuHeightAboveRoad(scan, T_imu_lidar_, config_.features);
-    graph_.SetStartHeight(options_.origin_on_road ? h.value_or(0.0) : options_.start_height_m);
+    const double road = options_.origin ? options_.origin->start_road_height_m : 0.0;
+    graph_.SetStartHeight(options_.origin_on_road ? road + h.value_or(0.0)
+                                                  : options_.start_height_m);
     start_height_set_ = true;
   }
 }

@@ -33,6 +33,7 @@
 #include "sim/drive_session.h"
 #include "sim/ray_caster.h"
 #include "sim/scene.h"
+#include "sim/session.h"
 
 namespace galio {
 namespace {
@@ -40,7 +41,10 @@ namespace {
 // The scene and what is built from it once, for the whole drive.
 struct World {
   explicit World(const DriveRequest& r)
-      : scene(r.scenario ? ScenarioScene(*r.scenario) : LoadScene(r.scene, r.seed)),
+      : scene(SessionScene(r.scenario
+                               ? ScenarioScene(*r.scenario, SceneSeed(r.config.sim.session, r.seed))
+                               : LoadScene(r.scene, SceneSeed(r.config.sim.session, r.seed)),
+                           r.config.sim.session, r.seed)),
         caster(scene),
         origin(scene.origin.latitude, scene.origin.longitude, scene.origin.altitude) {}
   Scene scene;

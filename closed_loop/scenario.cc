@@ -153,8 +153,8 @@ void CheckFaultTimes(const Scenario& s, const DriveConfig& config, const Scene& 
 
 }  // namespace
 
-Scene ScenarioScene(const Scenario& s) {
-  Scene scene = LoadScene(s.scene, s.seed);
+Scene ScenarioScene(const Scenario& s, uint64_t scene_seed) {
+  Scene scene = LoadScene(s.scene, scene_seed > 0 ? scene_seed : s.seed);
   ReadMovers(s.traffic, &scene);
   if (s.laps > 1) {
     if (!scene.route.closed) {

@@ -48,7 +48,8 @@ struct Scenario {
 
 // The scenario's scene: loaded with its seed, the traffic added and the route repeated for
 // its laps. Throws ConfigError naming the file and key for bad traffic.
-Scene ScenarioScene(const Scenario& scenario);
+// `scene_seed`: the world's random details (0: the scenario's seed).
+Scene ScenarioScene(const Scenario& scenario, uint64_t scene_seed = 0);
 
 // Reads and checks a scenario file. Throws ConfigError "<file>: <key path>: <problem>" for a
 // missing file, a YAML error, an unknown key, a value out of range or a fault outside the

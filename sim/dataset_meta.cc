@@ -7,6 +7,7 @@
 #include "drivers/files/params_yaml.h"
 #include "estimator/geometry/so3.h"
 #include "sensor_models/random.h"
+#include "sim/session.h"
 
 namespace galio {
 namespace {
@@ -78,6 +79,16 @@ YAML::Node DatasetMeta(const DatasetMetaSource& s, const SimulationSummary& summ
   meta["origin"]["latitude"] = s.scene.origin.latitude;
   meta["origin"]["longitude"] = s.scene.origin.longitude;
   meta["origin"]["altitude"] = s.scene.origin.altitude;
+  const SessionConfig& session = config.session;
+  if (session.scene_seed > 0 || session.route_start_m > 0 || session.shuffle_traffic) {
+    // A session of a shared world: which world, where the drive began, and the road's height
+    // there (the estimator's start height, as a surveyed start would give it).
+    meta["session"]["scene_seed"] = SceneSeed(session, s.seed);
+    meta["session"]["route_start_m"] = session.route_start_m;
+    meta["session"]["shuffle_traffic"] = session.shuffle_traffic;
+    const Eigen::Vector2d start = s.scene.route.waypoints.front();
+    meta["origin"]["start_road_height_m"] = s.scene.terrain.Height(start.x(), start.y());
+  }
   meta["frames"]["world"] = "local ENU at origin (x east, y north, z up) [m]";
   meta["frames"]["body"] = "IMU frame (x forward, y left, z up); ground_truth.tum is its pose";
   meta["frames"]["lidar"] = "VLP-16 frame (x forward, y left, z up)";

@@ -28,6 +28,7 @@
 #include "sim/ray_caster.h"
 #include "sim/scene.h"
 #include "sim/sensor_streams.h"
+#include "sim/session.h"
 #include "sim/simulation_lidar.h"
 #include "sim/truth_feed.h"
 #include "sim/vehicle_sim.h"
@@ -258,7 +259,9 @@ SimulationSummary RunSimulation(const SimulationRequest& request, const Progress
   if (request.device_streams) CheckDeviceStreams(config);
   // The writer checks the output folder before any work is done.
   DatasetWriter writer(request.out_dir, request.overwrite, request.kitti);
-  const Scene scene = LoadScene(request.scene, request.seed);
+  const Scene scene =
+      SessionScene(LoadScene(request.scene, SceneSeed(config.session, request.seed)),
+                   config.session, request.seed);
   const auto t_loaded = Clock::now();
 
   // 1. The world (the LiDAR needs it from the first revolution on, the GNSS later).

@@ -9,6 +9,7 @@
 #include "sensor_models/gnss/gps_receiver_model.h"
 #include "sensor_models/imu_model.h"
 #include "sensor_models/vlp16_model.h"
+#include "sim/session.h"
 #include "sim/vehicle_sim.h"
 
 namespace galio {
@@ -59,6 +60,7 @@ struct SimConfig {
   GpsConfig gps;
   ExtrinsicsConfig extrinsics;
   ReferenceInsConfig reference;
+  SessionConfig session;
 
   template <class V>
   void VisitParams(V& v) {
@@ -72,6 +74,7 @@ struct SimConfig {
     v.Group("gps", &gps);
     v.Group("extrinsics", &extrinsics);
     v.Group("reference", &reference);
+    v.Group("session", &session);
   }
 };
 

@@ -69,7 +69,10 @@ DatasetInfo ParseDatasetMeta(const YAML::Node& meta, const std::string& path) {
       o.latitude = meta["origin"]["latitude"].as<double>();
       o.longitude = meta["origin"]["longitude"].as<double>();
       o.altitude = meta["origin"]["altitude"].as<double>();
-      CheckMetaFinite(path, "origin", {o.latitude, o.longitude, o.altitude});
+      if (meta["origin"]["start_road_height_m"]) {
+        o.start_road_height_m = meta["origin"]["start_road_height_m"].as<double>();
+      }
+      CheckMetaFinite(path, "origin", {o.latitude, o.longitude, o.altitude, o.start_road_height_m});
       if (std::abs(o.latitude) > 90 || std::abs(o.longitude) > 180) {
         Fail(path, "origin latitude/longitude out of range");
       }

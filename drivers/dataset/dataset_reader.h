@@ -18,6 +18,9 @@ namespace galio {
 
 struct DatasetOrigin {
   double latitude = 0, longitude = 0, altitude = 0;  // [deg, deg, m ellipsoidal]
+  // The road's ENU height under the drive's start [m]: 0 when the drive starts at the origin
+  // (a session starting elsewhere on a surveyed site declares it).
+  double start_road_height_m = 0;
 };
 
 struct DatasetInfo {
