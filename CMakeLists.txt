@@ -51,6 +51,7 @@ add_subdirectory(drivers)
 add_subdirectory(apps)
 add_subdirectory(closed_loop)
 add_subdirectory(sweep)
+add_subdirectory(maps)
 
 # libFuzzer targets (fuzz/), clang only; ci/fuzz.sh configures and runs them.
 option(GALIO_FUZZ "Build the libFuzzer targets in fuzz/ (needs clang)" OFF)

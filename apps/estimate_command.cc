@@ -19,12 +19,20 @@
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/staged_directory.h"
 
+#ifndef GALIO_VERSION
+#define GALIO_VERSION "unknown"
+#endif
+
 namespace galio {
 namespace {
 
-PipelineOptions PipelineOptionsFor(const EstimateOptions& o, const std::optional<GpsInput>& gps) {
+PipelineOptions PipelineOptionsFor(const EstimateOptions& o, const DatasetInfo& info,
+                                   const std::optional<GpsInput>& gps) {
   PipelineOptions po;
   po.quiet = o.quiet;
+  po.dataset = o.dataset;
+  po.start_time_utc = info.start_time_utc;
+  po.galio_version = GALIO_VERSION;
   po.write_map = o.write_map;
   po.use_gps = gps.has_value();
   if (gps) {
@@ -164,7 +172,7 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   if (!o.no_gps) gps = ReadingInput([&] { return ReadGpsInput(dataset); });
   StagedDirectory run(o.out_dir, o.overwrite);
   RunPipeline pipeline(config, dataset.info().T_imu_lidar, dataset.info().gnss_lever_arm_m,
-                       PipelineOptionsFor(o, gps), run);
+                       PipelineOptionsFor(o, dataset.info(), gps), run);
   // The fixes are known up front; each joins the graph with the first revolution after it.
   if (gps) {
     for (const GnssFix& f : gps->fixes) pipeline.AddFix(f);

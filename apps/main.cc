@@ -12,6 +12,7 @@
 #include "apps/estimate_command.h"
 #include "apps/evaluate_command.h"
 #include "apps/live_command.h"
+#include "apps/map_command.h"
 #include "apps/run_command.h"
 #include "apps/simulate_command.h"
 #include "apps/stream_command.h"
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
   galio::AddLiveCommand(&app);
   galio::AddDriveCommand(&app);
   galio::AddSweepCommand(&app);
+  galio::AddMapCommand(&app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -14,6 +14,7 @@
 #include "drivers/files/file_output.h"
 #include "drivers/files/map_io.h"
 #include "drivers/files/tum_io.h"
+#include "maps/map_store.h"
 
 namespace galio {
 namespace {
@@ -44,6 +45,7 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
   if (options.write_map) {
     map_.emplace(config.map_output, T_imu_lidar);
     map_keyframes_.emplace(config.map_output.keyframes);
+    session_map_.emplace(config.loop, config.gps);
   }
   if (options.use_gps && config.loop.enabled) loops_.emplace(config.loop);
   if (!options.use_gps && config.smoother.enabled) {
@@ -161,6 +163,7 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
     for (StampedPose& p : odometry_) p.T_world_body = *e->frame_change * p.T_world_body;
     if (loops_) loops_->TransformOdometry(*e->frame_change);
     if (map_keyframes_) map_keyframes_->TransformOdometry(*e->frame_change);
+    if (session_map_) session_map_->TransformOdometry(*e->frame_change);
     if (options_.use_gps) {
       graph_.TransformOdometry(*e->frame_change);
     } else {
@@ -218,7 +221,7 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
     }
   }
   const auto t_map = WallClock::now();
-  if (options_.write_map) AddToMap(scan, e->t, e->state.T_world_imu);
+  if (options_.write_map) AddToMap(scan, *e);
   const auto t_done = WallClock::now();
   odometry_.push_back({e->t, e->state.T_world_imu});
   online_.push_back({e->t, T_out});
@@ -391,6 +394,12 @@ void RunPipeline::WriteGpsOutputs(const Trajectory& final_poses) const {
 }
 
 // map.pcd from the stored revolutions placed with the final poses.
+void RunPipeline::AddToMap(const LidarScan& scan, const ScanEstimate& e) {
+  AddToMap(scan, e.t, e.state.T_world_imu);
+  session_map_->AddRevolution(e.t, e.state.T_world_imu, estimator_.last_map_features(),
+                              e.status == EstimatorStatus::kTracking);
+}
+
 void RunPipeline::WriteMap(const Trajectory& poses) {
   size_t k = 0;
   const auto pose_at = [&](double t) -> std::optional<Eigen::Isometry3d> {
@@ -400,8 +409,27 @@ void RunPipeline::WriteMap(const Trajectory& poses) {
   };
   // The map of a long drive takes seconds (14 s on the industrial route): a stop request of a
   // batch run ends it between two scans.
-  const MapCloud map = map_->Finish().Build(pose_at, nullptr, ThrowIfStopRequested);
+  MapCloud map = map_->Finish().Build(pose_at, nullptr, ThrowIfStopRequested);
   WriteMapPcd(run_.Path("map.pcd"), map);
+  WriteSessionMap(poses, std::move(map));
+}
+
+void RunPipeline::WriteSessionMap(const Trajectory& poses, MapCloud dense) const {
+  SessionMapInput in{poses};
+  in.georeferenced = options_.use_gps && graph_.aligned() && origin_.has_value();
+  if (origin_) {
+    in.latitude_deg = origin_->latitude;
+    in.longitude_deg = origin_->longitude;
+    in.altitude_m = origin_->altitude;
+  }
+  if (options_.use_gps) {
+    in.loops = graph_.Loops();
+    in.fixes = &graph_.fixes();
+  }
+  in.dataset = options_.dataset;
+  in.start_time_utc = options_.start_time_utc;
+  in.galio_version = options_.galio_version.empty() ? "unknown" : options_.galio_version;
+  galio::WriteSessionMap(run_.Path("map"), session_map_->Build(in, std::move(dense)));
 }
 
 }  // namespace galio

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "apps/map_ingest.h"
+#include "apps/session_map_recorder.h"
 #include "common/local_enu.h"
 #include "common/run_event_text.h"
 #include "common/run_events.h"
@@ -49,6 +50,8 @@ struct PipelineOptions {
   // Otherwise it is start_height_m.
   bool origin_on_road = false;
   double start_height_m = 0;  // [m] ENU height of the first IMU pose without origin_on_road
+  // What the saved map (RUN/map/, with write_map) records of the session.
+  std::string dataset, start_time_utc, galio_version;
 };
 
 struct PipelineSummary {
@@ -117,6 +120,8 @@ class RunPipeline {
   // One line on stderr when the GPS is judged wrong, one when it agrees again.
   void SayGpsJudgedWrong();
   void AddToMap(const LidarScan& scan, double t, const Eigen::Isometry3d& T_world_imu);
+  // map.pcd's revolutions and the saved map's keyframes.
+  void AddToMap(const LidarScan& scan, const ScanEstimate& e);
   // Solves whose answer was unusable so far, by solver (the window's are counted per row).
   struct SolveCounts {
     int gps = 0, smoother = 0;
@@ -130,6 +135,7 @@ class RunPipeline {
   void CloseTables();
   void WriteGpsOutputs(const Trajectory& final_poses) const;
   void WriteMap(const Trajectory& poses);
+  void WriteSessionMap(const Trajectory& poses, MapCloud dense) const;
 
   EstimatorConfig config_;
   Eigen::Isometry3d T_imu_lidar_;
@@ -137,10 +143,11 @@ class RunPipeline {
   const StagedDirectory& run_;
   Estimator estimator_;
   GpsPoseGraph graph_;
-  std::optional<LoopCloser> loops_;            // GPS runs with loop closure enabled
-  std::optional<OutageSmoother> smoother_;     // runs without GPS, unless disabled
-  std::optional<MapIngest> map_;               // when writing the map
-  std::optional<MapKeyframes> map_keyframes_;  // which revolutions it gets
+  std::optional<LoopCloser> loops_;                // GPS runs with loop closure enabled
+  std::optional<OutageSmoother> smoother_;         // runs without GPS, unless disabled
+  std::optional<MapIngest> map_;                   // when writing the map
+  std::optional<MapKeyframes> map_keyframes_;      // which revolutions it gets
+  std::optional<SessionMapRecorder> session_map_;  // RUN/map/, when writing the map
   std::optional<LocalEnu> enu_;
   std::optional<DatasetOrigin> origin_;
   std::deque<GpsMeasurement> pending_fixes_;  // not yet at or before a revolution's time

@@ -146,6 +146,8 @@ PipelineOptions DrivePipelineOptions(const DriveRequest& r, const DatasetInfo& i
   o.use_gps = r.config.closed_loop.use_gps;
   o.origin = info.origin;
   o.origin_on_road = true;  // the scene's origin is the route's start on the road
+  o.dataset = "closed-loop drive of " + r.scene + ", seed " + std::to_string(r.seed);
+  o.start_time_utc = r.config.sim.start_time_utc;
   return o;
 }
 

@@ -52,7 +52,7 @@ foreach(src ${GALIO_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE
-    galio_sweep galio_closed_loop galio_sim galio_report GTest::gmock GTest::gtest_main galio_warnings)
+    galio_sweep galio_closed_loop galio_maps galio_sim galio_report GTest::gmock GTest::gtest_main galio_warnings)
   target_compile_definitions(${name} PRIVATE
     GALIO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GALIO_BINARY="$<TARGET_FILE:galio>")
   if(name IN_LIST GALIO_PCL_TESTS)

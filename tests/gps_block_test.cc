@@ -12,6 +12,7 @@
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/tum_io.h"
 #include "evaluation/trajectory_metrics.h"
+#include "maps/map_store.h"
 #include "sim/simulation.h"
 #include "tests/cli_runner.h"
 
@@ -77,6 +78,39 @@ TEST(GpsBlock, FusedTrajectoryIsInEnuAndBeatsTheRawFixes) {
   // of and within the receiver's 95 % horizontal error (about 2 x HDOP x UERE = 5 m here).
   EXPECT_LT(fused_h, raw_h);
   EXPECT_LT(fused_h, 5.0);
+
+  // The run's saved map: its keyframes at the final poses, chained by odometry edges that
+  // agree with those poses (the fixes bend the drive by centimetres over 2 m at most), its
+  // fixes those of gps.csv, and `galio map info` reads it.
+  const SessionMap map = ReadSessionMap((dir / "run" / "map").string());
+  EXPECT_TRUE(map.georeference.georeferenced);
+  ASSERT_EQ(map.sessions.size(), 1u);
+  EXPECT_EQ(map.sessions[0].dataset, (dir / "data").string());
+  ASSERT_GT(map.keyframes.size(), 60u);  // a keyframe every 2 m of the 300 m lap
+  size_t k = 0;
+  for (const MapKeyframe& f : map.keyframes) {
+    while (k < fused.size() && fused[k].t < f.t - 1e-6) ++k;
+    ASSERT_LT(k, fused.size());
+    EXPECT_NEAR(fused[k].t, f.t, 1e-6);
+    EXPECT_LT((fused[k].T_world_body.translation() - f.T_map_imu.translation()).norm(), 1e-6);
+    EXPECT_GT(f.features_imu.surfaces.size() + f.features_imu.ground.size(), 100u);
+  }
+  int odometry = 0;
+  for (const MapEdge& e : map.edges) {
+    if (e.kind != MapEdge::Kind::kOdometry) continue;
+    ++odometry;
+    EXPECT_EQ(e.b, e.a + 1);
+    const Eigen::Isometry3d final_a_b =
+        map.keyframes[e.a].T_map_imu.inverse() * map.keyframes[e.b].T_map_imu;
+    EXPECT_LT((final_a_b.translation() - e.T_a_b.translation()).norm(), 0.05);
+  }
+  EXPECT_EQ(odometry, static_cast<int>(map.keyframes.size()) - 1);
+  EXPECT_EQ(static_cast<int>(map.fixes.size()), n);
+  const test_cli::Result info = test_cli::Galio("map info " + (dir / "run" / "map").string());
+  ASSERT_EQ(info.status, 0) << info.output;
+  EXPECT_NE(info.output.find("keyframes: " + std::to_string(map.keyframes.size())),
+            std::string::npos)
+      << info.output;
   fs::remove_all(dir);
 }
 

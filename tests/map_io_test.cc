@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/io/pcd_io.h>
+#include <pcl/io/ply_io.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -117,6 +118,24 @@ TEST_F(MapIo, PclReadsTheMapWithIdentityViewpoint) {
     std::memcpy(xyzi, cloud.data.data() + i * cloud.point_step, sizeof(xyzi));
     EXPECT_EQ(xyzi[0], map.points[i].x);
     EXPECT_EQ(xyzi[2], map.points[i].z);
+    EXPECT_EQ(xyzi[3], map.points[i].intensity);
+  }
+}
+
+TEST_F(MapIo, PclReadsTheExportedPly) {
+  const MapCloud map = MakeMap();
+  WriteMapPly(Path("map.ply"), map);
+  pcl::PCLPointCloud2 cloud;
+  ASSERT_EQ(pcl::io::loadPLYFile(Path("map.ply"), cloud), 0);
+  ASSERT_EQ(cloud.width * cloud.height, map.points.size());
+  ASSERT_GE(cloud.fields.size(), 4u);
+  EXPECT_EQ(cloud.fields[0].name, "x");
+  EXPECT_EQ(cloud.fields[3].name, "intensity");
+  for (size_t i = 0; i < map.points.size(); i += 131) {
+    float xyzi[4];
+    std::memcpy(xyzi, cloud.data.data() + i * cloud.point_step, sizeof(xyzi));
+    EXPECT_EQ(xyzi[0], map.points[i].x);
+    EXPECT_EQ(xyzi[1], map.points[i].y);
     EXPECT_EQ(xyzi[3], map.points[i].intensity);
   }
 }

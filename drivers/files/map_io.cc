@@ -50,6 +50,24 @@ void WriteMapPcd(const std::string& path, const MapCloud& map) {
   });
 }
 
+void WriteMapPly(const std::string& path, const MapCloud& map) {
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__, "the PLY is written little-endian");
+  const size_t n = map.points.size();
+  WriteFileAtomically(path, [&](std::ostream& out) {
+    out << "ply\n"
+        << "format binary_little_endian 1.0\n"
+        << "comment galio map: local ENU at the map's origin [m]\n"
+        << "element vertex " << n << "\n"
+        << "property float x\n"
+        << "property float y\n"
+        << "property float z\n"
+        << "property float intensity\n"
+        << "end_header\n";
+    out.write(reinterpret_cast<const char*>(map.points.data()),
+              static_cast<std::streamsize>(n * sizeof(MapPoint)));
+  });
+}
+
 MapCloud ReadMapPcd(const std::string& path) {
   const LidarScan scan = ReadPcd(path);  // throws naming the file
   MapCloud map;

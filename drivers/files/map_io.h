@@ -29,6 +29,9 @@ inline constexpr const char* kMapPcdFile = "map.pcd";
 inline constexpr const char* kMapOriginFile = "origin.yaml";
 
 void WriteMapPcd(const std::string& path, const MapCloud& map);
+// The same points as a binary little-endian PLY (x y z intensity, float32): MeshLab,
+// CloudCompare, Open3D and Blender read it.
+void WriteMapPly(const std::string& path, const MapCloud& map);
 // Reads any binary PCD with fields x y z (intensity 0 when absent); non-finite points are an
 // error.
 MapCloud ReadMapPcd(const std::string& path);
