@@ -17,6 +17,7 @@
 #include "estimator/recovery/lockout_detector.h"
 #include "estimator/recovery/sensor_gaps.h"
 #include "estimator/registration/scan_to_map.h"
+#include "estimator/relocalization/relocalizer.h"
 #include "estimator/window/outage_smoother.h"
 #include "estimator/window/sliding_window.h"
 
@@ -51,10 +52,11 @@ struct EstimatorConfig {
   ScanToMapConfig registration;
   VoxelMapConfig map;
   WindowConfig window;
-  OutageSmootherConfig smoother;  // LiDAR outages re-solved for the final trajectory (no GPS)
-  GpsFusionConfig gps;            // GPS pose graph (galio estimate without --no-gps)
-  LoopClosureConfig loop;         // loop closures in the GPS pose graph
-  MapBuilderConfig map_output;    // the saved map (map.pcd)
+  OutageSmootherConfig smoother;        // LiDAR outages re-solved for the final trajectory (no GPS)
+  GpsFusionConfig gps;                  // GPS pose graph (galio estimate without --no-gps)
+  LoopClosureConfig loop;               // loop closures in the GPS pose graph
+  MapBuilderConfig map_output;          // the saved map (map.pcd)
+  RelocalizationConfig relocalization;  // finding the vehicle in a saved map (--map)
 
   template <class V>
   void VisitParams(V& v) {
@@ -98,6 +100,7 @@ struct EstimatorConfig {
     v.Group("gps", &gps);
     v.Group("loop", &loop);
     v.Group("map_output", &map_output);
+    v.Group("relocalization", &relocalization);
   }
 };
 

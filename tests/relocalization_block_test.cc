@@ -1,0 +1,204 @@
+// Global relocalisation on the `block` scene: a map from one session (galio estimate with GPS),
+// and a second session of the same world (other sensor noise, another start on the route,
+// other traffic) that is found in it from a standing start and while driving, without a pose
+// guess; and never found at a wrong place: queries away from a map that covers part of the
+// route only are rejected.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "common/units.h"
+#include "drivers/dataset/dataset_reader.h"
+#include "drivers/files/tum_io.h"
+#include "estimator/estimator.h"
+#include "estimator/relocalization/relocalizer.h"
+#include "evaluation/alignment.h"
+#include "evaluation/trajectory_metrics.h"
+#include "maps/map_store.h"
+#include "sim/simulation.h"
+#include "tests/cli_runner.h"
+
+namespace galio {
+namespace {
+namespace fs = std::filesystem;
+
+struct Query {
+  double t;
+  FeatureCloud features_imu;
+  Eigen::Matrix3d R_odom_imu;
+  Eigen::Isometry3d T_world_imu_true;
+};
+
+class RelocalizationBlock : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::temp_directory_path() / ("galio_reloc_" + std::to_string(::getpid())));
+    fs::remove_all(*dir_);
+    // Session A builds the map: once round the block.
+    SimulationRequest a;
+    a.scene = "block";
+    a.seed = 6;
+    a.duration_s = 80;
+    a.render = false;
+    a.threads = 2;
+    a.out_dir = (*dir_ / "a").string();
+    RunSimulation(a, nullptr);
+    const test_cli::Result r =
+        test_cli::Galio("estimate " + a.out_dir + " --out " + (*dir_ / "run_a").string());
+    ASSERT_EQ(r.status, 0) << r.output;
+    map_ = new SessionMap(ReadSessionMap((*dir_ / "run_a" / "map").string()));
+    // The map's frame against the world: session A's final trajectory aligned to its truth.
+    const Trajectory truth = ReadTum((*dir_ / "a" / "ground_truth.tum").string());
+    const Trajectory estimate = ReadTum((*dir_ / "run_a" / "trajectory.tum").string());
+    const AssociatedPoses pairs = AssociateByTime(truth, estimate, 0.05);
+    std::vector<Eigen::Vector3d> p_world, p_map;
+    for (size_t i = 0; i < pairs.t.size(); ++i) {
+      p_world.push_back(pairs.T_world_truth[i].translation());
+      p_map.push_back(pairs.T_world_estimate[i].translation());
+    }
+    const Similarity3 S = AlignPositions(p_map, p_world, AlignmentMode::kSe3);
+    T_map_world_ = new Eigen::Isometry3d(Eigen::Isometry3d::Identity());
+    T_map_world_->linear() = S.R_truth_est;
+    T_map_world_->translation() = S.t_truth_est;
+
+    // Session B: the same world, other noise, starting 140 m further round, other traffic.
+    SimulationRequest b = a;
+    b.seed = 23;
+    b.duration_s = 50;
+    b.config.session.scene_seed = 6;
+    b.config.session.route_start_m = 140;
+    b.config.session.shuffle_traffic = true;
+    b.config.start_time_utc = "2026-06-02T09:30:00Z";
+    b.out_dir = (*dir_ / "b").string();
+    RunSimulation(b, nullptr);
+    queries_ = new std::vector<Query>(RunOdometry(b.out_dir));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete map_;
+    delete T_map_world_;
+    delete queries_;
+  }
+
+  // Session B's odometry, and every 20th revolution's features and attitude as a query.
+  static std::vector<Query> RunOdometry(const std::string& data_dir) {
+    const DatasetReader data(data_dir);
+    const Trajectory truth = ReadTum(data.Path("ground_truth.tum"));
+    Estimator estimator(EstimatorConfig(), data.info().T_imu_lidar);
+    std::vector<Query> out;
+    size_t next = 0;
+    for (size_t i = 0; i < data.scans().size(); ++i) {
+      const LidarScan scan = data.LoadScan(i);
+      while (next < data.imu().size() && (next == 0 || data.imu()[next - 1].t < scan.t_end)) {
+        estimator.AddImu(data.imu()[next++]);
+      }
+      const std::optional<ScanEstimate> e = estimator.AddScan(scan);
+      if (!e || i % 20 != 5) continue;
+      const AssociatedPoses at =
+          AssociateByTime(truth, {{e->t, Eigen::Isometry3d::Identity()}}, 0.01);
+      if (at.t.empty()) continue;
+      out.push_back({e->t, estimator.last_map_features(), e->state.T_world_imu.rotation(),
+                     at.T_world_truth[0]});
+    }
+    return out;
+  }
+
+  static fs::path* dir_;
+  static SessionMap* map_;
+  static Eigen::Isometry3d* T_map_world_;
+  static std::vector<Query>* queries_;
+};
+
+fs::path* RelocalizationBlock::dir_ = nullptr;
+SessionMap* RelocalizationBlock::map_ = nullptr;
+Eigen::Isometry3d* RelocalizationBlock::T_map_world_ = nullptr;
+std::vector<Query>* RelocalizationBlock::queries_ = nullptr;
+
+// Position [m] and rotation [deg] error of a relocalised pose against the truth in the map.
+std::pair<double, double> Error(const Eigen::Isometry3d& found, const Eigen::Isometry3d& expected) {
+  const Eigen::Isometry3d d = expected.inverse() * found;
+  return {d.translation().norm(), RadToDeg(Eigen::AngleAxisd(d.rotation()).angle())};
+}
+
+TEST_F(RelocalizationBlock, FindsTheSecondSessionWithoutAGuessAndNeverWrongly) {
+  ASSERT_GT(map_->keyframes.size(), 100u);
+  ASSERT_GE(queries_->size(), 20u);
+  const Relocalizer relocalizer(map_->keyframes, RelocalizationConfig());
+  int found = 0;
+  for (const Query& q : *queries_) {
+    const RelocalizationResult r = relocalizer.Relocalize(q.features_imu, q.R_odom_imu);
+    if (r.outcome != RelocalizationOutcome::kFound) {
+      std::printf("t %.1f: %s (%d candidates, %d verified, best descriptor %.2f)\n", q.t,
+                  RelocalizationOutcomeName(r.outcome), r.candidates, r.verified,
+                  r.descriptor_distance);
+      for (const auto& place : r.places) {
+        const auto [m, deg] = Error(place.T_map_imu, *T_map_world_ * q.T_world_imu_true);
+        std::printf("   place %.2f m %.2f deg cost %.3f matched %.2f\n", m, deg, place.mean_cost,
+                    place.match_fraction);
+      }
+      continue;
+    }
+    ++found;
+    const auto [m, deg] = Error(r.T_map_imu, *T_map_world_ * q.T_world_imu_true);
+    // The map's own shape against the truth is good to centimetres (a GPS-aided lap); a wrong
+    // place is metres off (a look-alike stretch of street 5 to 20 m along).
+    EXPECT_LT(m, 0.3) << "t " << q.t;
+    EXPECT_LT(deg, 1.0) << "t " << q.t;
+  }
+  std::printf("relocalised %d of %zu queries of session B\n", found, queries_->size());
+  // The standing start and most places on the way: a few revolutions among parked and passing
+  // trucks may be rejected, never taken wrongly.
+  EXPECT_GE(found, static_cast<int>(0.9 * queries_->size()));
+}
+
+TEST_F(RelocalizationBlock, AGpsPriorNarrowsTheSearchToTheRightPlace) {
+  const Relocalizer relocalizer(map_->keyframes, RelocalizationConfig());
+  int found = 0;
+  for (const Query& q : *queries_) {
+    // A fix 4 m off, as a low-cost receiver's can be.
+    const Eigen::Vector2d prior =
+        (*T_map_world_ * q.T_world_imu_true).translation().head<2>() + Eigen::Vector2d(3, -2.6);
+    const RelocalizationResult r = relocalizer.Relocalize(q.features_imu, q.R_odom_imu, prior);
+    if (r.outcome != RelocalizationOutcome::kFound) continue;
+    ++found;
+    EXPECT_LT(Error(r.T_map_imu, *T_map_world_ * q.T_world_imu_true).first, 0.3);
+  }
+  EXPECT_GE(found, static_cast<int>(0.8 * queries_->size()));
+}
+
+TEST_F(RelocalizationBlock, RejectsPlacesTheMapDoesNotCover) {
+  // The map of the first 40 % of session A's keyframes only.
+  SessionMap part = *map_;
+  part.keyframes.resize(map_->keyframes.size() * 2 / 5);
+  const Relocalizer relocalizer(part.keyframes, RelocalizationConfig());
+  int outside = 0, inside_found = 0, inside = 0;
+  for (const Query& q : *queries_) {
+    const Eigen::Vector3d p = (*T_map_world_ * q.T_world_imu_true).translation();
+    double nearest = 1e9;
+    for (const MapKeyframe& k : part.keyframes) {
+      nearest = std::min(nearest, (k.T_map_imu.translation() - p).norm());
+    }
+    const RelocalizationResult r = relocalizer.Relocalize(q.features_imu, q.R_odom_imu);
+    if (nearest > 25) {
+      ++outside;
+      EXPECT_NE(r.outcome, RelocalizationOutcome::kFound)
+          << "t " << q.t << ": taken at a place " << nearest << " m from the map";
+    } else if (nearest < 3) {
+      ++inside;
+      if (r.outcome == RelocalizationOutcome::kFound) {
+        ++inside_found;
+        EXPECT_LT(Error(r.T_map_imu, *T_map_world_ * q.T_world_imu_true).first, 0.3);
+      }
+    }
+  }
+  std::printf("outside the partial map: %d queries; inside: %d of %d found\n", outside,
+              inside_found, inside);
+  EXPECT_GE(outside, 5);
+  EXPECT_GE(inside, 3);
+}
+
+}  // namespace
+}  // namespace galio
