@@ -5,6 +5,7 @@
 #include <memory>
 #include <string>
 
+#include "apps/map_locate.h"
 #include "common/params.h"
 #include "drivers/files/map_io.h"
 #include "maps/map_store.h"
@@ -53,6 +54,7 @@ void AddMapCommand(CLI::App* app) {
   exp->add_option("MAPDIR", export_options->map_dir, "a saved map (RUN/map)")->required();
   exp->add_option("--out", export_options->out, "FILE.pcd or FILE.ply")->required();
   exp->callback([export_options] { RunExport(*export_options); });
+  AddMapLocateCommand(cmd);
 }
 
 }  // namespace galio

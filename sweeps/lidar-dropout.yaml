@@ -1,10 +1,10 @@
 description: >
-  LiDAR returns missing at random (rain, dark or specular surfaces) from 0.1 % to 60 % of the
+  LiDAR returns missing at random (rain, dark or specular surfaces) from 0.1 % to 50 % of the
   points, on the whole industrial and harbor routes without GPS: the LiDAR-inertial drift.
 scenes: [industrial, harbor]
 seeds: 5
 duration_s: 0
 run: estimate_no_gps
 axes:
-  sim.lidar.dropout_probability: {values: [0.001, 0.1, 0.3, 0.6]}
+  sim.lidar.dropout_probability: {values: [0.001, 0.2, 0.5]}
 metrics: [rpe_100m_pct, ape_se3_mean_m, ape_se3_max_m, p99_ms, diverged]

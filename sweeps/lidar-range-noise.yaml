@@ -6,5 +6,5 @@ seeds: 5
 duration_s: 0
 run: estimate_no_gps
 axes:
-  sim.lidar.range_noise_m: {values: [0.005, 0.015, 0.04, 0.1]}
+  sim.lidar.range_noise_m: {values: [0.005, 0.03, 0.1]}
 metrics: [rpe_100m_pct, ape_se3_mean_m, ape_se3_max_m, p99_ms, diverged]

@@ -8,6 +8,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "common/units.h"
 #include "drivers/dataset/dataset_reader.h"
@@ -198,6 +200,34 @@ TEST_F(RelocalizationBlock, RejectsPlacesTheMapDoesNotCover) {
               inside_found, inside);
   EXPECT_GE(outside, 5);
   EXPECT_GE(inside, 3);
+}
+
+TEST_F(RelocalizationBlock, MapLocateJudgesEveryAttemptAgainstTheTruth) {
+  const std::string csv = (*dir_ / "locate.csv").string();
+  const test_cli::Result r = test_cli::Galio(
+      "map locate " + (*dir_ / "run_a" / "map").string() + " " + (*dir_ / "b").string() +
+      " --every 10 --duration 25 --check-truth --out " + csv);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("locate: 0 wrong"), std::string::npos) << r.output;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line.rfind("t,outcome,x,y,z,", 0), 0u);
+  int rows = 0, found = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    if (line.find(",found,") == std::string::npos) continue;
+    ++found;
+    const double error_m = std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
+    EXPECT_LT(error_m, 0.3) << line;
+  }
+  EXPECT_GE(rows, 15);
+  EXPECT_GE(found, rows * 4 / 5);
+  // Not a map: an input error naming it.
+  const test_cli::Result bad =
+      test_cli::Galio("map locate " + (*dir_ / "b").string() + " " + (*dir_ / "b").string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("no map.yaml"), std::string::npos) << bad.output;
 }
 
 }  // namespace
