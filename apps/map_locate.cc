@@ -19,6 +19,7 @@
 #include "drivers/files/atomic_file.h"
 #include "drivers/files/tum_io.h"
 #include "estimator/estimator.h"
+#include "estimator/relocalization/relocalization_confirmer.h"
 #include "estimator/relocalization/relocalizer.h"
 #include "evaluation/alignment.h"
 #include "evaluation/trajectory_metrics.h"
@@ -103,17 +104,38 @@ class FixPrior {
   std::optional<Eigen::Vector2d> latest_;
 };
 
-std::string Row(double t, const RelocalizationResult& r, double ms,
+std::string Row(double t, const RelocalizationResult& r, bool taken, double ms,
                 std::pair<double, double> error) {
   const Eigen::Quaterniond q(r.T_map_imu.rotation());
   const Eigen::Vector3d p = r.T_map_imu.translation();
   char text[400];
   std::snprintf(text, sizeof(text),
-                "%.6f,%s,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.7f,%d,%d,%.3f,%.3f,%.1f,%.4f,%.3f\n", t,
-                RelocalizationOutcomeName(r.outcome), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(),
-                q.w(), r.candidates, r.verified, r.descriptor_distance, r.match_fraction, ms,
-                error.first, error.second);
+                "%.6f,%s,%d,%.4f,%.4f,%.4f,%.7f,%.7f,%.7f,%.7f,%d,%d,%.3f,%.3f,%.1f,%.4f,%.3f\n", t,
+                RelocalizationOutcomeName(r.outcome), taken ? 1 : 0, p.x(), p.y(), p.z(), q.x(),
+                q.y(), q.z(), q.w(), r.candidates, r.verified, r.descriptor_distance,
+                r.match_fraction, ms, error.first, error.second);
   return text;
+}
+
+void PrintLocateSummary(const LocateOptions& o, int confirmations, int found, int attempts,
+                        int taken, std::optional<double> first_taken, std::optional<double> first_t,
+                        bool checked, int wrong_taken, int wrong_found) {
+  std::fprintf(stderr,
+               "locate: %d of %d attempts found the vehicle in %s, %d taken (after %d in a row "
+               "agreed)",
+               found, attempts, o.map_dir.c_str(), taken, confirmations);
+  if (first_taken && first_t) {
+    std::fprintf(stderr, "; taken first at t = %.1f s, %.1f s after the first revolution\n",
+                 *first_taken, *first_taken - *first_t);
+  } else {
+    std::fprintf(stderr, "; never taken\n");
+  }
+  if (checked) {
+    std::fprintf(stderr,
+                 "locate: %d taken wrong, %d found wrong (more than %.2f m or %.2f deg from the "
+                 "truth)\n",
+                 wrong_taken, wrong_found, o.wrong_m, o.wrong_deg);
+  }
 }
 
 void RunLocate(const LocateOptions& o) {
@@ -136,12 +158,13 @@ void RunLocate(const LocateOptions& o) {
   const Relocalizer relocalizer(map.keyframes, config.relocalization);
   Estimator estimator(config, dataset.info().T_imu_lidar);
   std::string csv =
-      "t,outcome,x,y,z,qx,qy,qz,qw,candidates,verified,descriptor_distance,match_fraction,ms,"
-      "error_m,error_deg\n";
+      "t,outcome,taken,x,y,z,qx,qy,qz,qw,candidates,verified,descriptor_distance,match_fraction,"
+      "ms,error_m,error_deg\n";
   std::optional<TruthCheck> check;
   if (o.check_truth) check = LoadTruthCheck(map, dataset);
-  int attempts = 0, found = 0, wrong = 0;
-  std::optional<double> first_found, first_t;
+  RelocalizationConfirmer confirmer(config.relocalization);
+  int attempts = 0, found = 0, taken = 0, wrong_found = 0, wrong_taken = 0;
+  std::optional<double> first_taken, first_t;
   size_t next_imu = 0;
   const auto& imu = dataset.imu();
   for (size_t i = 0; i < dataset.scans().size(); ++i) {
@@ -152,6 +175,7 @@ void RunLocate(const LocateOptions& o) {
     }
     const std::optional<ScanEstimate> e = estimator.AddScan(scan);
     if (!e) continue;
+    if (e->frame_change) confirmer.TransformOdometry(*e->frame_change);
     if (!first_t) first_t = e->t;
     if (static_cast<int>(i) % o.every != 0) continue;
     const auto start = WallClock::now();
@@ -160,34 +184,28 @@ void RunLocate(const LocateOptions& o) {
                                prior ? prior->At(e->t) : std::nullopt);
     const double ms = SecondsSince(start) * 1e3;
     ++attempts;
+    const bool is_taken = confirmer.Add(r, e->state.T_world_imu).has_value();
     std::pair<double, double> error{std::nan(""), std::nan("")};
     if (r.outcome == RelocalizationOutcome::kFound) {
       ++found;
-      if (!first_found) first_found = e->t;
+      taken += is_taken;
+      if (is_taken && !first_taken) first_taken = e->t;
       if (check) {
         error = TruthError(*check, e->t, r.T_map_imu);
-        wrong += !(error.first <= o.wrong_m && error.second <= o.wrong_deg);
+        const bool wrong = !(error.first <= o.wrong_m && error.second <= o.wrong_deg);
+        wrong_found += wrong;
+        wrong_taken += wrong && is_taken;
       }
     }
-    csv += Row(e->t, r, ms, error);
+    csv += Row(e->t, r, is_taken, ms, error);
   }
   if (!o.out.empty()) {
     WriteFileAtomically(o.out, [&](std::ostream& out) { out << csv; });
   } else {
     std::fwrite(csv.data(), 1, csv.size(), stdout);
   }
-  std::fprintf(stderr, "locate: %d of %d attempts found the vehicle in %s", found, attempts,
-               o.map_dir.c_str());
-  if (first_found && first_t) {
-    std::fprintf(stderr, "; first at t = %.1f s, %.1f s after the first revolution\n", *first_found,
-                 *first_found - *first_t);
-  } else {
-    std::fprintf(stderr, "; never\n");
-  }
-  if (check) {
-    std::fprintf(stderr, "locate: %d wrong (more than %.2f m or %.2f deg from the truth)\n", wrong,
-                 o.wrong_m, o.wrong_deg);
-  }
+  PrintLocateSummary(o, config.relocalization.confirmations, found, attempts, taken, first_taken,
+                     first_t, check.has_value(), wrong_taken, wrong_found);
 }
 
 }  // namespace

@@ -3,8 +3,9 @@
 # session, then N short sessions of the same world (other sensor noise, other traffic, another
 # day) starting at random places along the route, every other one standing and the rest
 # already moving, each located in the map with no pose guess (the harbor, where the LiDAR
-# sees little, with the GPS prior). Prints how many were found within 3 s of their first
-# revolution and how many attempts were wrong (over 1 m or 2 deg from the truth).
+# sees little, with the GPS prior). Prints how many were taken (relocalization_confirmer.h)
+# within 3 s of their first revolution and how many taken were wrong (over 1 m or 2 deg from the
+# truth), and of the single attempts how many found a place and how many of those were wrong.
 # Usage: OUT=DIR bash ci/bench-relocalize.sh [SCENE] [N] [MAP_SEED]   (default industrial 100 101)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +28,7 @@ length=$(awk '/^route_length_m:/ {print $2}' "$out/map-data/meta.yaml")
 
 found3=0; wrong=0; attempts=0; found_attempts=0
 : > "$out/starts.csv"
-echo "start,route_start_m,moving,first_found_s,found,attempts,wrong,ms_median" >> "$out/starts.csv"
+echo "start,route_start_m,moving,first_taken_s,found,attempts,taken_wrong,ms_median" >> "$out/starts.csv"
 for i in $(seq 1 "$n"); do
   start=$(awk -v s="$i" -v l="$length" 'BEGIN { srand(s * 7919); printf "%.1f", rand() * l }')
   moving=$((i % 2))
@@ -40,20 +41,24 @@ for i in $(seq 1 "$n"); do
     --out "$session" > /dev/null 2>&1
   "$galio" map locate "$out/map-run/map" "$session" --every 2 --check-truth "${prior[@]}" \
     --out "$out/start-$i.csv" 2> "$out/start-$i.log"
-  first=$(sed -n 's/.*first at t = [0-9.]* s, \([0-9.]*\) s after the first revolution.*/\1/p' \
+  first=$(sed -n 's/.*taken first at t = [0-9.]* s, \([0-9.]*\) s after the first revolution.*/\1/p' \
     "$out/start-$i.log")
-  read -r f a w < <(awk -F, 'NR > 1 { a++; if ($2 == "found") { f++; if ($15 > 1 || $16 > 2) w++ } }
-      END { printf "%d %d %d\n", f, a, w }' "$out/start-$i.csv")
-  ms=$(awk -F, 'NR > 1 { print $14 }' "$out/start-$i.csv" | sort -n |
+  # found attempts, attempts, taken ones more than 1 m or 2 deg off, found ones that far off
+  read -r f a w fw < <(awk -F, 'NR > 1 { a++; if ($2 == "found") { f++; bad = $16 > 1 || $17 > 2
+      if ($3 == 1 && bad) w++; if (bad) fw++ } } END { printf "%d %d %d %d\n", f, a, w, fw }' \
+      "$out/start-$i.csv")
+  found_wrong=$((${found_wrong:-0} + fw))
+  ms=$(awk -F, 'NR > 1 { print $15 }' "$out/start-$i.csv" | sort -n |
     awk '{ v[NR] = $1 } END { print v[int((NR + 1) / 2)] }')
   attempts=$((attempts + a)); found_attempts=$((found_attempts + f)); wrong=$((wrong + w))
   if [ -n "$first" ] && awk -v x="$first" 'BEGIN { exit !(x <= 3.0) }'; then found3=$((found3 + 1)); fi
   echo "$i,$start,$moving,${first:-never},$f,$a,$w,$ms" >> "$out/starts.csv"
 done
-ms_all=$(awk -F, 'FNR > 1 && $2 != "outcome" { print $14 }' "$out"/start-*.csv | sort -n |
+ms_all=$(awk -F, 'FNR > 1 && $2 != "outcome" { print $15 }' "$out"/start-*.csv | sort -n |
   awk '{ v[NR] = $1 } END { printf "%.1f / %.1f", v[int((NR + 1) / 2)], v[int(NR * 0.99)] }')
 echo "relocalisation on $scene (map seed $map_seed, $n starts, ${prior[*]:-no prior}):"
-echo "  found within 3 s of the first revolution: $found3 of $n"
-echo "  attempts found: $found_attempts of $attempts; wrong (over 1 m or 2 deg): $wrong"
+echo "  taken within 3 s of the first revolution: $found3 of $n"
+echo "  taken wrong (over 1 m or 2 deg from the truth): $wrong"
+echo "  attempts found: $found_attempts of $attempts, of which wrong: ${found_wrong:-0} (not taken unless 3 in a row agreed)"
 echo "  time per attempt, median / p99: $ms_all ms"
 echo "  per start: $out/starts.csv"

@@ -208,21 +208,23 @@ TEST_F(RelocalizationBlock, MapLocateJudgesEveryAttemptAgainstTheTruth) {
       "map locate " + (*dir_ / "run_a" / "map").string() + " " + (*dir_ / "b").string() +
       " --every 10 --duration 25 --check-truth --out " + csv);
   ASSERT_EQ(r.status, 0) << r.output;
-  EXPECT_NE(r.output.find("locate: 0 wrong"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("locate: 0 taken wrong"), std::string::npos) << r.output;
   std::ifstream in(csv);
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line.rfind("t,outcome,x,y,z,", 0), 0u);
-  int rows = 0, found = 0;
+  EXPECT_EQ(line.rfind("t,outcome,taken,x,y,z,", 0), 0u);
+  int rows = 0, found = 0, taken = 0;
   while (std::getline(in, line)) {
     ++rows;
     if (line.find(",found,") == std::string::npos) continue;
     ++found;
+    taken += line.find(",found,1,") != std::string::npos;
     const double error_m = std::stod(line.substr(line.rfind(',', line.rfind(',') - 1) + 1));
     EXPECT_LT(error_m, 0.3) << line;
   }
   EXPECT_GE(rows, 15);
   EXPECT_GE(found, rows * 4 / 5);
+  EXPECT_GE(taken, found - 3);  // all but the first two, before three agreed
   // Not a map: an input error naming it.
   const test_cli::Result bad =
       test_cli::Galio("map locate " + (*dir_ / "b").string() + " " + (*dir_ / "b").string());

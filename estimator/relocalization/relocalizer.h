@@ -43,13 +43,16 @@ struct RelocalizationConfig {
   // The place that explains the most of the revolution wins: at the right place 0.8-0.95 of
   // the features match on the block, at a look-alike stretch of street 0.6-0.78 (with a
   // mean cost no higher: cost does not tell them apart, the share matched does).
-  double min_match_fraction = 0.8;   // [-]
-  double rival_margin = 0.1;         // another place matching within this share: ambiguous
-  int min_matches = 200;             // [-]
-  double max_mean_cost = 0.3;        // robust cost per match [-]
-  double max_correction_m = 6.0;     // the guess is a keyframe up to a lane away [m]
-  double max_correction_deg = 10.0;  // and a sector of the descriptor off [deg]
-  double ambiguity_m = 2.0;          // two verified places farther apart: ambiguous [m]
+  double min_match_fraction = 0.8;  // [-]
+  double rival_margin = 0.1;        // another place matching within this share: ambiguous
+  // Taken once this many found attempts in a row agree (relocalization_confirmer.h).
+  int confirmations = 3;
+  double agree_m = 0.5, agree_deg = 1.0;  // on T_map_odom, between consecutive ones
+  int min_matches = 200;                  // [-]
+  double max_mean_cost = 0.3;             // robust cost per match [-]
+  double max_correction_m = 6.0;          // the guess is a keyframe up to a lane away [m]
+  double max_correction_deg = 10.0;       // and a sector of the descriptor off [deg]
+  double ambiguity_m = 2.0;               // two verified places farther apart: ambiguous [m]
   ScanToMapConfig coarse_registration = LoopClosureConfig::CoarseRegistration();
   ScanToMapConfig registration = LoopClosureConfig::FineRegistration();
   VoxelMapConfig submap = LoopClosureConfig::Submap();
@@ -84,6 +87,11 @@ struct RelocalizationConfig {
              "two verified places farther apart than this make the answer ambiguous");
     v.Double("rival_margin", &rival_margin, "", 0, 1,
              "a second place matching within this share of the best one's makes it ambiguous");
+    v.Int("confirmations", &confirmations, "", 1, 100,
+          "found attempts in a row that must agree before the place is taken");
+    v.Double("agree_m", &agree_m, "m", 0.001, 100,
+             "consecutive attempts agree on the odometry frame's position to this");
+    v.Double("agree_deg", &agree_deg, "deg", 0.001, 180, "and on its rotation to this");
     v.Group("coarse_registration", &coarse_registration);
     v.Group("registration", &registration);
     v.Group("submap", &submap);
