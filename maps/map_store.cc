@@ -139,7 +139,9 @@ std::string KeyframesBytes(const SessionMap& map) {
   return w.bytes();
 }
 
-void ParseKeyframes(const std::string& bytes, const std::string& path, SessionMap* map) {
+}  // namespace
+
+void ParseMapKeyframes(const std::string& bytes, const std::string& path, SessionMap* map) {
   ByteReader r(bytes, path);
   if (bytes.size() < sizeof(kMagic) + 8 || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
     r.Fail("not a galio keyframe file (bad magic)");
@@ -193,6 +195,8 @@ void ParseKeyframes(const std::string& bytes, const std::string& path, SessionMa
   }
   if (r.at() + 8 != bytes.size()) r.Fail("bytes left over after the last edge");
 }
+
+namespace {
 
 // ---- fixes.csv ----
 
@@ -521,7 +525,7 @@ SessionMap ReadSessionMap(const std::string& dir) {
   SessionMap map;
   ParseManifest(manifest, &map);
   const std::string keyframes = DataFile(manifest, dir, "keyframes");
-  ParseKeyframes(ReadBytes(keyframes), keyframes, &map);
+  ParseMapKeyframes(ReadBytes(keyframes), keyframes, &map);
   ParseFixes(DataFile(manifest, dir, "fixes"), &map);
   const std::string dense = DataFile(manifest, dir, "dense");
   try {

@@ -33,6 +33,11 @@ void WriteSessionMap(const std::string& dir, const SessionMap& map,
 // field.
 SessionMap ReadSessionMap(const std::string& dir);
 
+// The keyframes and edges of one keyframes.gN.bin's bytes (into map->keyframes and
+// map->edges); `name` names it in errors. Throws InputError like ReadSessionMap. (The file
+// reader's core, public for the fuzzer.)
+void ParseMapKeyframes(const std::string& bytes, const std::string& name, SessionMap* map);
+
 // True when dir holds a map.yaml (a map, or a damaged one ReadSessionMap will say is bad).
 bool IsSessionMapDir(const std::string& dir);
 

@@ -1,8 +1,8 @@
 description: >
   The VLP-16's rotation rate: 300 rpm (5 Hz, denser scans, twice the motion within one),
   600 (10 Hz, the default) and 1200 (20 Hz, half the points per revolution), on the whole
-  industrial and harbor routes without GPS: the drift and the time per revolution.
-scenes: [industrial, harbor]
+  industrial route without GPS: the drift and the time per revolution.
+scenes: [industrial]
 seeds: 5
 duration_s: 0
 run: estimate_no_gps
