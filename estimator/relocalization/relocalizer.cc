@@ -103,7 +103,9 @@ RelocalizationResult Relocalizer::Relocalize(const FeatureCloud& features_imu,
   std::vector<Verified> verified;
   for (const Candidate& c : distinct) {
     ++result.candidates;
-    if (auto v = TryCandidate(c.keyframe, c.shift, c.distance, thinned, R_level_imu)) {
+    if (auto v = TryCandidate(
+            c.keyframe, c.shift, c.distance, thinned, R_level_imu,
+            prior_xy ? config_.min_match_fraction_with_prior : config_.min_match_fraction)) {
       verified.push_back(*v);
     }
   }
@@ -134,9 +136,11 @@ RelocalizationResult Relocalizer::Relocalize(const FeatureCloud& features_imu,
   return result;
 }
 
-std::optional<Relocalizer::Verified> Relocalizer::TryCandidate(
-    int keyframe, int shift, double descriptor_distance, const FeatureCloud& query,
-    const Eigen::Matrix3d& R_level_imu) const {
+std::optional<Relocalizer::Verified> Relocalizer::TryCandidate(int keyframe, int shift,
+                                                               double descriptor_distance,
+                                                               const FeatureCloud& query,
+                                                               const Eigen::Matrix3d& R_level_imu,
+                                                               double min_match_fraction) const {
   const MapKeyframe& kc = keyframes_[keyframe];
   // The submap: the candidate and its neighbours of the same session, at their map poses.
   VoxelMap submap(config_.submap);
@@ -159,7 +163,7 @@ std::optional<Relocalizer::Verified> Relocalizer::TryCandidate(
   if (!reg.success || !reg.converged) return std::nullopt;
   const int matched = reg.correspondences[0] + reg.correspondences[1] + reg.correspondences[2];
   if (matched < config_.min_matches ||
-      matched < config_.min_match_fraction * static_cast<double>(query.size())) {
+      matched < min_match_fraction * static_cast<double>(query.size())) {
     return std::nullopt;
   }
   if (reg.degeneracy.degenerate ||

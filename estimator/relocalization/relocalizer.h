@@ -44,7 +44,10 @@ struct RelocalizationConfig {
   // the features match on the block, at a look-alike stretch of street 0.6-0.78 (with a
   // mean cost no higher: cost does not tell them apart, the share matched does).
   double min_match_fraction = 0.8;  // [-]
-  double rival_margin = 0.1;        // another place matching within this share: ambiguous
+  // With a position prior the search is local (prior_radius_m), and on the open harbor the
+  // right place matches only 0.76-0.79: the quay's far returns lie beyond the submap.
+  double min_match_fraction_with_prior = 0.6;  // [-]
+  double rival_margin = 0.1;  // another place matching within this share: ambiguous
   // Taken once this many found attempts in a row agree (relocalization_confirmer.h).
   int confirmations = 3;
   double agree_m = 0.5, agree_deg = 1.0;  // on T_map_odom, between consecutive ones
@@ -75,6 +78,8 @@ struct RelocalizationConfig {
              "a verified place fixes every translation direction this well");
     v.Double("min_match_fraction", &min_match_fraction, "", 0, 1,
              "a verified place matches at least this fraction of the features");
+    v.Double("min_match_fraction_with_prior", &min_match_fraction_with_prior, "", 0, 1,
+             "the same when searching around a position prior (GPS)");
     v.Int("min_matches", &min_matches, "", 6, 1000000,
           "a verified place matches at least this many features");
     v.Double("max_mean_cost", &max_mean_cost, "", 0.01, 1000,
@@ -144,7 +149,8 @@ class Relocalizer {
   };
   std::optional<Verified> TryCandidate(int keyframe, int shift, double descriptor_distance,
                                        const FeatureCloud& query,
-                                       const Eigen::Matrix3d& R_level_imu) const;
+                                       const Eigen::Matrix3d& R_level_imu,
+                                       double min_match_fraction) const;
 
   const std::vector<MapKeyframe>& keyframes_;
   RelocalizationConfig config_;
