@@ -45,8 +45,9 @@ struct RelocalizationConfig {
   // mean cost no higher: cost does not tell them apart, the share matched does).
   double min_match_fraction = 0.8;  // [-]
   // With a position prior the search is local (prior_radius_m), and on the open harbor the
-  // right place matches only 0.76-0.79: the quay's far returns lie beyond the submap.
-  double min_match_fraction_with_prior = 0.6;  // [-]
+  // right place matches only 0.76-0.79 (the quay's far returns lie beyond the submap), a
+  // place 10 m along the quay's repeated container stacks 0.60-0.61.
+  double min_match_fraction_with_prior = 0.7;  // [-]
   double rival_margin = 0.1;  // another place matching within this share: ambiguous
   // Taken once this many found attempts in a row agree (relocalization_confirmer.h).
   int confirmations = 3;
