@@ -8,15 +8,6 @@
 namespace galio {
 namespace {
 
-std::vector<Eigen::Vector3d> Thin(const std::vector<Eigen::Vector3d>& in, int max_points) {
-  const size_t n = in.size();
-  const size_t keep = std::min(n, static_cast<size_t>(std::max(0, max_points)));
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(keep);
-  for (size_t k = 0; k < keep; ++k) out.push_back(in[k * n / keep]);
-  return out;
-}
-
 // The index of the keyframe nearest in time to t (keyframes sorted by time).
 size_t Nearest(const std::vector<double>& times, double t) {
   const auto it = std::lower_bound(times.begin(), times.end(), t);
@@ -73,8 +64,8 @@ void SessionMapRecorder::AddRevolution(double t, const Eigen::Isometry3d& T_odom
   last_keyframe_path_m_ = path_m_;
   FeatureCloud kept;
   kept.edges = features.edges;
-  kept.surfaces = Thin(features.surfaces, config_.max_keyframe_surfaces);
-  kept.ground = Thin(features.ground, config_.max_keyframe_ground);
+  kept.surfaces = ThinEvenly(features.surfaces, config_.max_keyframe_surfaces);
+  kept.ground = ThinEvenly(features.ground, config_.max_keyframe_ground);
   keyframes_.push_back({t, T_odom_imu, std::move(kept)});
 }
 

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "common/input_error.h"
-#include "maps/map_store.h"
+#include "maps/keyframe_file.h"
 
 namespace {
 

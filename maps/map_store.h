@@ -14,10 +14,10 @@
 #include <string>
 
 #include "estimator/mapping/session_map.h"
+#include "maps/keyframe_file.h"
 
 namespace galio {
 
-inline constexpr int kMapFormatVersion = 1;
 inline constexpr const char* kMapManifestFile = "map.yaml";
 
 // `before_manifest`, for tests: called once the new data files are written, before map.yaml.
@@ -32,11 +32,6 @@ void WriteSessionMap(const std::string& dir, const SessionMap& map,
 // galio does not read, a missing or truncated data file, a checksum that does not match, a bad
 // field.
 SessionMap ReadSessionMap(const std::string& dir);
-
-// The keyframes and edges of one keyframes.gN.bin's bytes (into map->keyframes and
-// map->edges); `name` names it in errors. Throws InputError like ReadSessionMap. (The file
-// reader's core, public for the fuzzer.)
-void ParseMapKeyframes(const std::string& bytes, const std::string& name, SessionMap* map);
 
 // True when dir holds a map.yaml (a map, or a damaged one ReadSessionMap will say is bad).
 bool IsSessionMapDir(const std::string& dir);

@@ -61,18 +61,10 @@ FeatureCloud LoopCloser::Thinned(const FeatureCloud& features) const {
   // Evenly thinned: the map set is dense (every less-flat point, the whole road), and a
   // thousand surface points and a few hundred of the road's pin a pose as well at a fraction
   // of the registration's cost and the keyframes' memory.
-  auto thin = [](const std::vector<Eigen::Vector3d>& in, int max_points) {
-    const size_t n = in.size();
-    const size_t keep = std::min(n, static_cast<size_t>(max_points));
-    std::vector<Eigen::Vector3d> out;
-    out.reserve(keep);
-    for (size_t k = 0; k < keep; ++k) out.push_back(in[k * n / keep]);
-    return out;
-  };
   FeatureCloud out;
   out.edges = features.edges;
-  out.surfaces = thin(features.surfaces, config_.max_keyframe_surfaces);
-  out.ground = thin(features.ground, config_.max_keyframe_ground);
+  out.surfaces = ThinEvenly(features.surfaces, config_.max_keyframe_surfaces);
+  out.ground = ThinEvenly(features.ground, config_.max_keyframe_ground);
   return out;
 }
 

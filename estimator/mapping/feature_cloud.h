@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <stdexcept>
@@ -55,5 +56,16 @@ struct FeatureCloud {
   }
   size_t size() const { return edges.size() + surfaces.size() + ground.size(); }
 };
+
+// At most max_points of `in`, evenly spread over it (all of it when it has fewer).
+inline std::vector<Eigen::Vector3d> ThinEvenly(const std::vector<Eigen::Vector3d>& in,
+                                               int max_points) {
+  const size_t n = in.size();
+  const size_t keep = std::min(n, static_cast<size_t>(std::max(0, max_points)));
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(keep);
+  for (size_t k = 0; k < keep; ++k) out.push_back(in[k * n / keep]);
+  return out;
+}
 
 }  // namespace galio

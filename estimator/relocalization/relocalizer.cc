@@ -14,15 +14,6 @@ const RelocalizationConfig& Checked(const RelocalizationConfig& c) {
   return c;
 }
 
-std::vector<Eigen::Vector3d> Thin(const std::vector<Eigen::Vector3d>& in, int max_points) {
-  const size_t n = in.size();
-  const size_t keep = std::min(n, static_cast<size_t>(std::max(0, max_points)));
-  std::vector<Eigen::Vector3d> out;
-  out.reserve(keep);
-  for (size_t k = 0; k < keep; ++k) out.push_back(in[k * n / keep]);
-  return out;
-}
-
 Eigen::Matrix3d Yaw(double rad) {
   return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
@@ -96,8 +87,8 @@ RelocalizationResult Relocalizer::Relocalize(const FeatureCloud& features_imu,
   }
   FeatureCloud thinned;
   thinned.edges = features_imu.edges;
-  thinned.surfaces = Thin(features_imu.surfaces, config_.max_query_surfaces);
-  thinned.ground = Thin(features_imu.ground, config_.max_query_ground);
+  thinned.surfaces = ThinEvenly(features_imu.surfaces, config_.max_query_surfaces);
+  thinned.ground = ThinEvenly(features_imu.ground, config_.max_query_ground);
   result.outcome = RelocalizationOutcome::kUnverified;
   result.descriptor_distance = distinct.front().distance;
   std::vector<Verified> verified;
