@@ -27,7 +27,7 @@ bash ci/install-deps.sh >/dev/null
 build="${FUZZ_BUILD_DIR:-build/fuzz}"
 cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF -DGALIO_FUZZ=ON \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_C_FLAGS="-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer -g" \
+  -DCMAKE_C_FLAGS="-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer -g1" \
   -DCMAKE_CXX_FLAGS="-fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer -g" >/dev/null
 cmake --build "$build" --target galio_fuzz --parallel "${JOBS:-$(nproc)}"
 

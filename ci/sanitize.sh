@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds galio and its tests with AddressSanitizer and UndefinedBehaviorSanitizer (GCC, -O1,
-# debug info, assertions on) into a separate folder, build-asan, and runs the tests there. Any
+# line-table debug info, assertions on) into a separate folder, build-asan, and runs the tests there. Any
 # sanitizer finding fails the test that made it: ASan stops at the first error, UBSan is built
 # with -fno-sanitize-recover, and LeakSanitizer reports leaks at exit. The suppressions in
 # ci/lsan.supp and ci/ubsan.supp cover only system libraries built without sanitizers, each
@@ -31,7 +31,9 @@ export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:suppressions=$root/ci/u
 # SIGINT the live run's final whole-drive solve and outputs took 27.8 s here, 1-2 s in Release.
 export GALIO_TEST_TIME_SCALE=10
 
-flags="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
+# -g1: line tables only, enough for the sanitizers' stack traces; full -g made this folder
+# 6.6 GB, and CI's disk ran out building it.
+flags="-O1 -g1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 # ccache keys independent of where the clone is (CI clones afresh into another folder): paths
 # relative to the repository, and the build folder left out of the hash of these -g objects.
 export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
