@@ -18,6 +18,7 @@
 #include "common/stopwatch.h"
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/staged_directory.h"
+#include "maps/map_store.h"
 
 #ifndef GALIO_VERSION
 #define GALIO_VERSION "unknown"
@@ -27,7 +28,8 @@ namespace galio {
 namespace {
 
 PipelineOptions PipelineOptionsFor(const EstimateOptions& o, const DatasetInfo& info,
-                                   const std::optional<GpsInput>& gps) {
+                                   const std::optional<GpsInput>& gps,
+                                   std::shared_ptr<const SessionMap> map) {
   PipelineOptions po;
   po.quiet = o.quiet;
   po.dataset = o.dataset;
@@ -39,6 +41,8 @@ PipelineOptions PipelineOptionsFor(const EstimateOptions& o, const DatasetInfo& 
     po.origin = gps->origin;
     po.origin_on_road = gps->origin_from_dataset;
   }
+  po.map = std::move(map);
+  po.map_dir = o.map_dir;
   return po;
 }
 
@@ -129,7 +133,13 @@ void PrintSummary(const EstimateOptions& o, const PipelineSummary& s, size_t rev
         "estimated at each revolution)\n",
         s.outages_smoothed, s.smoother_ms);
   }
-  if (gps) {
+  if (s.map) {
+    std::printf("map: %s, tracked %d revolutions (%d registered), %d relocalisations",
+                o.map_dir.c_str(), s.map->revolutions, s.map->registered, s.map->relocalizations);
+    if (s.map->found_t) std::printf(", first at t = %.1f s", *s.map->found_t);
+    std::printf(", lost %d times; %.1f ms per tracked revolution (median), %zu map points\n",
+                s.map->lost, s.map->median_ms, s.map->map_points);
+  } else if (gps) {
     std::printf("gps: %d fixes, %d used, %d rejected%s\n", s.gps_fixes, s.gps_used, s.gps_rejected,
                 s.gps_aligned ? "" : " (never aligned)");
     std::printf("loops: %d revisits registered, %d closed, %d rejected (status.csv: loop)\n",
@@ -170,9 +180,10 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   const DatasetReader dataset = ReadingInput([&] { return DatasetReader(o.dataset); });
   std::optional<GpsInput> gps;
   if (!o.no_gps) gps = ReadingInput([&] { return ReadGpsInput(dataset); });
+  const std::shared_ptr<const SessionMap> map = ReadMapForRun(o.map_dir);
   StagedDirectory run(o.out_dir, o.overwrite);
   RunPipeline pipeline(config, dataset.info().T_imu_lidar, dataset.info().gnss_lever_arm_m,
-                       PipelineOptionsFor(o, dataset.info(), gps), run);
+                       PipelineOptionsFor(o, dataset.info(), gps, map), run);
   // The fixes are known up front; each joins the graph with the first revolution after it.
   if (gps) {
     for (const GnssFix& f : gps->fixes) pipeline.AddFix(f);
@@ -219,6 +230,8 @@ void AddEstimateCommand(CLI::App* app) {
   cmd->add_flag(
       "--no-map", [options](int64_t) { options->write_map = false; },
       "do not build map.pcd (odometry benchmarks)");
+  cmd->add_option("--map", options->map_dir,
+                  "localise in this saved map (RUN/map of an earlier run): outputs in its frame");
   cmd->add_flag("--print-config", options->print_config,
                 "print every parameter with its value, unit and range, then exit");
   cmd->callback([options] {

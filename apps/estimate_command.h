@@ -22,6 +22,7 @@ struct EstimateOptions {
   bool quiet = false;     // no progress bar, no summary line
   bool write_map = true;  // map.pcd (the baselines of `galio run` skip it)
   double duration_s = 0;  // [s] 0: the whole dataset
+  std::string map_dir;    // localise in this saved map (RUN/map of an earlier run)
 };
 
 struct EstimateSummary {

@@ -9,10 +9,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "apps/map_truth.h"
 #include "apps/option_checks.h"
 #include "common/params.h"
 #include "drivers/files/atomic_file.h"
 #include "drivers/files/tum_io.h"
+#include "maps/map_store.h"
 #include "report/json_text.h"
 
 namespace galio {
@@ -27,6 +29,7 @@ struct EvaluateOptions {
   std::vector<double> segments_m = {100.0};
   double segment_step_m = 1.0;
   double max_gap_s = 0.1;
+  std::string in_map;  // judge in this saved map's frame (map_truth.h)
 };
 
 // --- JSON: just the few shapes the result needs. ---
@@ -86,8 +89,21 @@ void Run(const EvaluateOptions& o) {
   config.segment_lengths_m = o.segments_m;
   config.segment_step_m = o.segment_step_m;
   config.max_gap_s = o.max_gap_s;
-  const Trajectory truth = ReadInput("--truth", o.truth_path);
+  Trajectory truth = ReadInput("--truth", o.truth_path);
   const Trajectory estimate = ReadInput("--estimate", o.estimate_path);
+  if (!o.in_map.empty()) {
+    // The truth brought into the map's frame: the error is then the run's in the map, the
+    // map's own error included.
+    MapTruthAlignment a;
+    try {
+      a = AlignMapToTruth(ReadSessionMap(o.in_map));
+    } catch (const std::runtime_error& e) {
+      throw ConfigError("--in-map " + o.in_map + ": " + e.what());
+    }
+    for (StampedPose& p : truth) p.T_world_body = a.T_map_world * p.T_world_body;
+    std::printf("map frame              %s: %d keyframes of %d sessions on the truth, %.4f m RMS\n",
+                o.in_map.c_str(), a.keyframes, a.sessions, a.rms_m);
+  }
 
   EvaluationResult result;
   try {
@@ -171,7 +187,13 @@ void AddEvaluateCommand(CLI::App* app) {
       ->check(FinitePositive())
       ->capture_default_str();
   cmd->add_option("--json", options->json_path, "also write the results as JSON to FILE");
-  cmd->callback([options] { Run(*options); });
+  cmd->add_option("--in-map", options->in_map,
+                  "simulated data: compare in this saved map's frame (the truth moved there by "
+                  "the map's keyframes; implies --align none unless --align is given)");
+  cmd->callback([options, cmd] {
+    if (!options->in_map.empty() && cmd->count("--align") == 0) options->align = "none";
+    Run(*options);
+  });
 }
 
 }  // namespace galio

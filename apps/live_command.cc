@@ -35,6 +35,7 @@ struct LiveOptions {
   bool no_gps = false;
   bool overwrite = false;
   bool print_config = false;
+  std::string map_dir;  // localise in this saved map
 };
 
 std::string SourceLine(const LiveInbox& inbox, LiveSource s) {
@@ -48,10 +49,15 @@ void PrintStatus(double wall_s, const RunPipeline& pipeline, const LiveFeeder& f
                  const LiveInbox& inbox, bool use_gps, bool with_gnss) {
   std::string state = "waiting for data";
   if (const auto& e = pipeline.last_estimate()) {
-    const Eigen::Vector3d p = pipeline.last_pose()->translation();
     char buffer[160];
-    std::snprintf(buffer, sizeof buffer, "t %.2f s %s pos %.2f %.2f %.2f m", e->t,
-                  EstimatorStatusName(e->status), p.x(), p.y(), p.z());
+    if (const auto& T = pipeline.last_pose()) {
+      const Eigen::Vector3d p = T->translation();
+      std::snprintf(buffer, sizeof buffer, "t %.2f s %s pos %.2f %.2f %.2f m", e->t,
+                    EstimatorStatusName(e->status), p.x(), p.y(), p.z());
+    } else {  // a run in a saved map, not found in it yet
+      std::snprintf(buffer, sizeof buffer, "t %.2f s %s, searching the map", e->t,
+                    EstimatorStatusName(e->status));
+    }
     state = buffer;
   } else if (feeder.processed() > 0) {
     state = "initialising";
@@ -116,11 +122,15 @@ void CheckInputs(const LiveOptions& o) {
   if (o.no_gps && !o.gnss.empty()) throw ConfigError("--gnss and --no-gps contradict each other");
 }
 
-PipelineOptions LivePipelineOptions(const LiveConfig& live, bool use_gps) {
+PipelineOptions LivePipelineOptions(const LiveConfig& live, bool use_gps,
+                                    std::shared_ptr<const SessionMap> map,
+                                    const std::string& map_dir) {
   PipelineOptions po;
   po.name = "live";
   po.use_gps = use_gps;
   po.start_height_m = live.start_height_m;
+  po.map = std::move(map);
+  po.map_dir = map_dir;
   return po;
 }
 
@@ -155,13 +165,14 @@ void Run(const LiveOptions& o) {
   if (use_gps) {
     gnss = ReadingInput([&] { return std::make_unique<LiveGnssReader>(o.gnss, config.live); });
   }
+  const std::shared_ptr<const SessionMap> map = ReadMapForRun(o.map_dir);
   // From here a signal ends the run as Ctrl-C is meant to, never the process: the partial
   // folder is always either committed or removed.
   StopSignal stop;
   StagedDirectory run(o.out_dir, o.overwrite);
   RunPipeline pipeline(config.estimator, config.live.extrinsics.T_imu_lidar(),
                        config.live.extrinsics.gnss_lever_arm_m,
-                       LivePipelineOptions(config.live, use_gps), run);
+                       LivePipelineOptions(config.live, use_gps, map, o.map_dir), run);
   LiveFeeder feeder(&pipeline, o.duration_s, static_cast<size_t>(config.live.max_backlog));
 
   LiveInbox inbox;
@@ -208,6 +219,8 @@ void AddLiveCommand(CLI::App* app) {
                   "Ctrl-C or an input ends)")
       ->check(FiniteNonNegative());
   cmd->add_flag("--no-gps", o->no_gps, "LiDAR-inertial odometry only");
+  cmd->add_option("--map", o->map_dir,
+                  "localise in this saved map (RUN/map of an earlier run): outputs in its frame");
   cmd->add_flag("--overwrite", o->overwrite, "replace RUN if it exists");
   cmd->add_flag("--print-config", o->print_config,
                 "print every parameter with its value, unit and range, then exit");

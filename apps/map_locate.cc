@@ -11,6 +11,7 @@
 #include "apps/config_loading.h"
 #include "apps/gps_input.h"
 #include "apps/input_boundary.h"
+#include "apps/map_truth.h"
 #include "common/local_enu.h"
 #include "common/params.h"
 #include "common/stopwatch.h"
@@ -38,37 +39,16 @@ struct LocateOptions {
   double wrong_m = 1.0, wrong_deg = 2.0;
 };
 
-// Simulated data only: the map frame against the simulator's world, from the map's keyframes
-// and the ground truth of the dataset its first session came from, so that each attempt can
-// be judged against DATASET's own truth.
+// Simulated data only: the map frame against the simulator's world (map_truth.h), so that
+// each attempt can be judged against DATASET's own truth.
 struct TruthCheck {
   Eigen::Isometry3d T_map_world = Eigen::Isometry3d::Identity();
   Trajectory truth;  // DATASET's
 };
 
 TruthCheck LoadTruthCheck(const SessionMap& map, const DatasetReader& dataset) {
-  if (map.sessions.empty()) throw InputError("--check-truth: the map has no session");
-  const std::string built_from = map.sessions.front().dataset;
-  const Trajectory map_truth =
-      ReadingInput([&] { return ReadTum(DatasetReader(built_from).Path("ground_truth.tum")); });
-  Trajectory keyframes;
-  for (const MapKeyframe& k : map.keyframes) {
-    if (k.session == map.sessions.front().id) keyframes.push_back({k.t, k.T_map_imu});
-  }
-  const AssociatedPoses pairs = AssociateByTime(map_truth, keyframes, 0.01);
-  std::vector<Eigen::Vector3d> p_map, p_world;
-  for (size_t i = 0; i < pairs.t.size(); ++i) {
-    p_map.push_back(pairs.T_world_estimate[i].translation());
-    p_world.push_back(pairs.T_world_truth[i].translation());
-  }
-  if (p_map.size() < 3) {
-    throw InputError("--check-truth: the map's keyframes do not overlap " + built_from +
-                     "'s ground truth");
-  }
-  const Similarity3 S = AlignPositions(p_map, p_world, AlignmentMode::kSe3);
   TruthCheck c;
-  c.T_map_world.linear() = S.R_truth_est;
-  c.T_map_world.translation() = S.t_truth_est;
+  c.T_map_world = ReadingInput([&] { return AlignMapToTruth(map); }).T_map_world;
   c.truth = ReadingInput([&] { return ReadTum(dataset.Path("ground_truth.tum")); });
   return c;
 }

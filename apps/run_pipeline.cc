@@ -45,15 +45,22 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
   if (options.write_map) {
     map_.emplace(config.map_output, T_imu_lidar);
     map_keyframes_.emplace(config.map_output.keyframes);
-    session_map_.emplace(config.loop, config.gps);
+    if (!options.map) session_map_.emplace(config.loop, config.gps);
   }
-  if (options.use_gps && config.loop.enabled) loops_.emplace(config.loop);
-  if (!options.use_gps && config.smoother.enabled) {
+  if (options.map) {
+    in_map_.emplace(options.map, options.map_dir, config, run, &events_);
+    const Georeference& g = options.map->georeference;
+    // The fixes in the map's ENU, so that they are a prior where the map is.
+    if (g.georeferenced)
+      options_.origin = DatasetOrigin{g.latitude_deg, g.longitude_deg, g.altitude_m};
+  }
+  if (options.use_gps && config.loop.enabled && !options.map) loops_.emplace(config.loop);
+  if (!options.use_gps && config.smoother.enabled && !options.map) {
     smoother_.emplace(config.smoother, config.window.lateral_velocity_sigma_mps,
                       config.window.rear_axle_in_imu_m);
   }
-  if (options.origin) {
-    origin_ = options.origin;
+  if (options_.origin) {
+    origin_ = options_.origin;
     enu_.emplace(origin_->latitude, origin_->longitude, origin_->altitude);
   }
   timing_ = OpenOrThrow(run.Path("timing.csv"), "w");
@@ -131,7 +138,7 @@ void RunPipeline::CheckGpsOutage(double t_fix, double t_revolution) {
 }
 
 void RunPipeline::FeedVelocity(const LidarScan& scan) {
-  if (!options_.use_gps || !config_.gps.velocity_aiding || !graph_.aligned()) return;
+  if (!options_.use_gps || !config_.gps.velocity_aiding || !graph_.aligned() || in_map_) return;
   for (const GpsMeasurement& m : pending_fixes_) {
     if (!m.v_enu || std::abs(m.t - scan.t_end) > config_.velocity_max_offset_s) continue;
     const Eigen::Vector3d v_odom =
@@ -164,6 +171,7 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
     if (loops_) loops_->TransformOdometry(*e->frame_change);
     if (map_keyframes_) map_keyframes_->TransformOdometry(*e->frame_change);
     if (session_map_) session_map_->TransformOdometry(*e->frame_change);
+    if (in_map_) in_map_->TransformOdometry(*e->frame_change);
     if (options_.use_gps) {
       graph_.TransformOdometry(*e->frame_change);
     } else {
@@ -174,29 +182,12 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
   // GPS: the odometry pose joins the graph, then every fix up to this revolution's time.
   const auto t_gps = WallClock::now();
   Eigen::Isometry3d T_out = e->state.T_world_imu;
-  if (options_.use_gps) {
-    // How far the odometry step can be trusted: a rejected registration is dead reckoning.
-    graph_.AddOdometry(
-        e->t, e->state.T_world_imu,
-        e->status == EstimatorStatus::kRecovered            ? GpsPoseGraph::StepQuality::kRecovered
-        : e->status == EstimatorStatus::kRegistrationFailed ? GpsPoseGraph::StepQuality::kFailed
-        : e->status == EstimatorStatus::kDegenerate         ? GpsPoseGraph::StepQuality::kDegenerate
-                                                            : GpsPoseGraph::StepQuality::kTracking,
-        e->degenerate_translation_body);
-    if (!gps_seen_t_) gps_seen_t_ = e->t;
-    while (!pending_fixes_.empty() && pending_fixes_.front().t <= e->t) {
-      CheckGpsOutage(pending_fixes_.front().t, e->t);
-      graph_.AddFix(pending_fixes_.front());
-      pending_fixes_.pop_front();
-      SayGpsJudgedWrong();
-    }
-    T_out = graph_.LatestPose();
-    if (graph_.aligned() && !said_aligned_ && !options_.quiet) {
-      const YawAlignment& al = *graph_.alignment();
-      std::fprintf(stderr, "\n%s: aligned to ENU at t = %.1f s: yaw %.2f deg (sigma %.2f)\n",
-                   options_.name.c_str(), e->t, RadToDeg(al.yaw_rad), RadToDeg(al.yaw_sigma_rad));
-    }
-    said_aligned_ = graph_.aligned();
+  double track_ms = 0;
+  std::optional<Eigen::Isometry3d> T_in_map;
+  if (in_map_) {
+    T_in_map = TrackInMap(*e, &track_ms);
+  } else if (options_.use_gps) {
+    T_out = FuseGps(*e);
   } else if (smoother_) {
     // Without GPS the outage smoother is the whole-drive stage; its time counts as the graph's.
     FusedRevolution r;
@@ -224,12 +215,55 @@ std::optional<ScanEstimate> RunPipeline::AfterEstimate(const LidarScan& scan,
   if (options_.write_map) AddToMap(scan, *e);
   const auto t_done = WallClock::now();
   odometry_.push_back({e->t, e->state.T_world_imu});
-  online_.push_back({e->t, T_out});
-  WriteRows(*e, Ms(t_gps, t_loop), Ms(t_loop, t_map), Ms(t_map, t_done),
+  if (in_map_) {
+    // Online, a run in a map has a pose only where it was found.
+    if (T_in_map) online_.push_back({e->t, *T_in_map});
+    last_pose_ = T_in_map;
+  } else {
+    online_.push_back({e->t, T_out});
+    last_pose_ = T_out;
+  }
+  WriteRows(*e, in_map_ ? 0.0 : Ms(t_gps, t_loop), Ms(t_loop, t_map), Ms(t_map, t_done), track_ms,
             SolveOutcome(*e, failed_before));
   last_ = e;
-  last_pose_ = T_out;
   return e;
+}
+
+Eigen::Isometry3d RunPipeline::FuseGps(const ScanEstimate& e) {
+  // How far the odometry step can be trusted: a rejected registration is dead reckoning.
+  graph_.AddOdometry(
+      e.t, e.state.T_world_imu,
+      e.status == EstimatorStatus::kRecovered            ? GpsPoseGraph::StepQuality::kRecovered
+      : e.status == EstimatorStatus::kRegistrationFailed ? GpsPoseGraph::StepQuality::kFailed
+      : e.status == EstimatorStatus::kDegenerate         ? GpsPoseGraph::StepQuality::kDegenerate
+                                                         : GpsPoseGraph::StepQuality::kTracking,
+      e.degenerate_translation_body);
+  if (!gps_seen_t_) gps_seen_t_ = e.t;
+  while (!pending_fixes_.empty() && pending_fixes_.front().t <= e.t) {
+    CheckGpsOutage(pending_fixes_.front().t, e.t);
+    graph_.AddFix(pending_fixes_.front());
+    pending_fixes_.pop_front();
+    SayGpsJudgedWrong();
+  }
+  if (graph_.aligned() && !said_aligned_ && !options_.quiet) {
+    const YawAlignment& al = *graph_.alignment();
+    std::fprintf(stderr, "\n%s: aligned to ENU at t = %.1f s: yaw %.2f deg (sigma %.2f)\n",
+                 options_.name.c_str(), e.t, RadToDeg(al.yaw_rad), RadToDeg(al.yaw_sigma_rad));
+  }
+  said_aligned_ = graph_.aligned();
+  return graph_.LatestPose();
+}
+
+std::optional<Eigen::Isometry3d> RunPipeline::TrackInMap(const ScanEstimate& e, double* ms) {
+  while (!pending_fixes_.empty() && pending_fixes_.front().t <= e.t) {
+    // A map without a georeference is in its first session's odometry frame: no prior.
+    if (options_.map->georeference.georeferenced) {
+      in_map_->SetPrior(pending_fixes_.front().p_enu.head<2>());
+    }
+    pending_fixes_.pop_front();
+  }
+  return in_map_->Add(e.t, estimator_.last_map_features(), e.state.T_world_imu,
+                      e.status == EstimatorStatus::kRecovered, ms);
 }
 
 void RunPipeline::SayGpsJudgedWrong() {
@@ -273,8 +307,8 @@ void RunPipeline::AddToMap(const LidarScan& scan, double t, const Eigen::Isometr
 }
 
 void RunPipeline::WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms, double map_ms,
-                            const std::string& solve) {
-  const double total_ms = e.total_ms + gps_ms + loop_ms + map_ms;
+                            double track_ms, const std::string& solve) {
+  const double total_ms = e.total_ms + gps_ms + loop_ms + map_ms + track_ms;
   std::fprintf(timing_, "%.6f,%.3f\n", e.t, total_ms);
   ms_.push_back(total_ms);
   const char* loop = loops_ ? LoopOutcomeName(loops_->last_outcome()) : "off";
@@ -294,7 +328,7 @@ void RunPipeline::CloseTables() {
 PipelineSummary RunPipeline::Finish() {
   CloseTables();
   TakeEstimatorEvents(true);
-  if (options_.use_gps && last_) CheckGpsOutage(last_->t, last_->t);  // one to the end
+  if (options_.use_gps && last_ && !in_map_) CheckGpsOutage(last_->t, last_->t);  // to the end
   if (odometry_.empty()) throw std::runtime_error("the estimator never initialised");
   PipelineSummary summary;
   // The final poses: the whole drive re-optimised with every accepted fix.
@@ -312,7 +346,17 @@ PipelineSummary RunPipeline::Finish() {
     summary.outages_smoothed = smoother_->outages_solved();
     summary.smoother_ms = smoother_->solve_ms();
   }
-  if (options_.use_gps) {
+  if (in_map_) {
+    final_poses = in_map_->Finish();
+    summary.map = in_map_->summary();
+    if (final_poses.empty()) {
+      std::fprintf(stderr,
+                   "%s: warning: the vehicle was never found in the map %s; trajectory.tum is "
+                   "in the odometry frame\n",
+                   options_.name.c_str(), options_.map_dir.c_str());
+      final_poses = odometry_;
+    }
+  } else if (options_.use_gps) {
     if (!graph_.Finish()) {
       std::fprintf(stderr,
                    "%s: warning: the final GPS pose-graph optimisation failed; "
@@ -342,7 +386,7 @@ PipelineSummary RunPipeline::Finish() {
   summary.event_counts = events_.CountByKind();
   WriteTum(run_.Path("trajectory.tum"), final_poses);
   WriteTum(run_.Path("trajectory_online.tum"), online_);
-  if (options_.use_gps) WriteTum(run_.Path("trajectory_odometry.tum"), odometry_);
+  if (options_.use_gps || in_map_) WriteTum(run_.Path("trajectory_odometry.tum"), odometry_);
   if (options_.write_map) WriteMap(final_poses);
   summary.revolutions = static_cast<int>(ms_.size());
   std::vector<double> ms = ms_;
@@ -396,6 +440,7 @@ void RunPipeline::WriteGpsOutputs(const Trajectory& final_poses) const {
 // map.pcd from the stored revolutions placed with the final poses.
 void RunPipeline::AddToMap(const LidarScan& scan, const ScanEstimate& e) {
   AddToMap(scan, e.t, e.state.T_world_imu);
+  if (!session_map_) return;  // a run in a saved map
   session_map_->AddRevolution(e.t, e.state.T_world_imu, estimator_.last_map_features(),
                               e.status == EstimatorStatus::kTracking);
 }
@@ -411,7 +456,7 @@ void RunPipeline::WriteMap(const Trajectory& poses) {
   // batch run ends it between two scans.
   MapCloud map = map_->Finish().Build(pose_at, nullptr, ThrowIfStopRequested);
   WriteMapPcd(run_.Path("map.pcd"), map);
-  WriteSessionMap(poses, std::move(map));
+  if (session_map_) WriteSessionMap(poses, std::move(map));
 }
 
 void RunPipeline::WriteSessionMap(const Trajectory& poses, MapCloud dense) const {

@@ -18,11 +18,13 @@
 #include <cstdio>
 #include <deque>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "apps/map_ingest.h"
+#include "apps/map_localization.h"
 #include "apps/session_map_recorder.h"
 #include "common/local_enu.h"
 #include "common/run_event_text.h"
@@ -52,6 +54,10 @@ struct PipelineOptions {
   double start_height_m = 0;  // [m] ENU height of the first IMU pose without origin_on_road
   // What the saved map (RUN/map/, with write_map) records of the session.
   std::string dataset, start_time_utc, galio_version;
+  // Localise in this saved map (`--map`): the outputs are in its frame (map_localization.h)
+  // and the fixes only a search prior; no RUN/map/ of the session.
+  std::shared_ptr<const SessionMap> map;
+  std::string map_dir;
 };
 
 struct PipelineSummary {
@@ -67,8 +73,9 @@ struct PipelineSummary {
   // Window, GPS pose-graph and outage-smoother solves whose answer Ceres could not use, the
   // final ones included; each kept the previous estimate (status.csv: solve).
   int failed_solves = 0;
-  std::vector<RunEvent> events;             // what the run survived, in time order
-  std::map<std::string, int> event_counts;  // by kind
+  std::vector<RunEvent> events;               // what the run survived, in time order
+  std::map<std::string, int> event_counts;    // by kind
+  std::optional<MapLocalizationSummary> map;  // runs localised in a saved map
 };
 
 class RunPipeline {
@@ -98,7 +105,7 @@ class RunPipeline {
   PipelineSummary Finish();
 
   // For a live display: the last revolution's estimate and the pose as output (ENU once the
-  // GPS is aligned), and the graph's counts.
+  // GPS is aligned; in a saved map its ENU, none until found there), and the graph's counts.
   const std::optional<ScanEstimate>& last_estimate() const { return last_; }
   const std::optional<Eigen::Isometry3d>& last_pose() const { return last_pose_; }
   const GpsPoseGraph& graph() const { return graph_; }
@@ -131,7 +138,13 @@ class RunPipeline {
   std::string SolveOutcome(const ScanEstimate& e, const SolveCounts& before);
   // timing.csv's and status.csv's rows (the columns: kStatusColumns in status_table.cc).
   void WriteRows(const ScanEstimate& e, double gps_ms, double loop_ms, double map_ms,
-                 const std::string& solve);
+                 double track_ms, const std::string& solve);
+  // A run in a saved map: the fixes up to the revolution become the search prior, and the
+  // tracker places the revolution. Returns its pose in the map's ENU when tracking.
+  std::optional<Eigen::Isometry3d> TrackInMap(const ScanEstimate& e, double* ms);
+  // The odometry pose joins the GPS graph, then every fix up to the revolution's time; returns
+  // the graph's latest pose.
+  Eigen::Isometry3d FuseGps(const ScanEstimate& e);
   void CloseTables();
   void WriteGpsOutputs(const Trajectory& final_poses) const;
   void WriteMap(const Trajectory& poses);
@@ -148,6 +161,7 @@ class RunPipeline {
   std::optional<MapIngest> map_;                   // when writing the map
   std::optional<MapKeyframes> map_keyframes_;      // which revolutions it gets
   std::optional<SessionMapRecorder> session_map_;  // RUN/map/, when writing the map
+  std::optional<MapLocalization> in_map_;          // with PipelineOptions::map
   std::optional<LocalEnu> enu_;
   std::optional<DatasetOrigin> origin_;
   std::deque<GpsMeasurement> pending_fixes_;  // not yet at or before a revolution's time

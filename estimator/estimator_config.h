@@ -17,6 +17,7 @@
 #include "estimator/recovery/lockout_detector.h"
 #include "estimator/recovery/sensor_gaps.h"
 #include "estimator/registration/scan_to_map.h"
+#include "estimator/relocalization/map_tracker.h"
 #include "estimator/relocalization/relocalizer.h"
 #include "estimator/window/outage_smoother.h"
 #include "estimator/window/sliding_window.h"
@@ -57,6 +58,7 @@ struct EstimatorConfig {
   LoopClosureConfig loop;               // loop closures in the GPS pose graph
   MapBuilderConfig map_output;          // the saved map (map.pcd)
   RelocalizationConfig relocalization;  // finding the vehicle in a saved map (--map)
+  MapTrackingConfig map_tracking;       // following it there once found (--map)
 
   template <class V>
   void VisitParams(V& v) {
@@ -101,6 +103,7 @@ struct EstimatorConfig {
     v.Group("loop", &loop);
     v.Group("map_output", &map_output);
     v.Group("relocalization", &relocalization);
+    v.Group("map_tracking", &map_tracking);
   }
 };
 

@@ -15,6 +15,7 @@
 #include "drivers/dataset/dataset_reader.h"
 #include "drivers/files/tum_io.h"
 #include "estimator/estimator.h"
+#include "estimator/relocalization/map_tracker.h"
 #include "estimator/relocalization/relocalizer.h"
 #include "evaluation/alignment.h"
 #include "evaluation/trajectory_metrics.h"
@@ -31,6 +32,7 @@ struct Query {
   FeatureCloud features_imu;
   Eigen::Matrix3d R_odom_imu;
   Eigen::Isometry3d T_world_imu_true;
+  Eigen::Isometry3d T_odom_imu;
 };
 
 class RelocalizationBlock : public ::testing::Test {
@@ -103,7 +105,7 @@ class RelocalizationBlock : public ::testing::Test {
           AssociateByTime(truth, {{e->t, Eigen::Isometry3d::Identity()}}, 0.01);
       if (at.t.empty()) continue;
       out.push_back({e->t, estimator.last_map_features(), e->state.T_world_imu.rotation(),
-                     at.T_world_truth[0]});
+                     at.T_world_truth[0], e->state.T_world_imu});
     }
     return out;
   }
@@ -230,6 +232,85 @@ TEST_F(RelocalizationBlock, MapLocateJudgesEveryAttemptAgainstTheTruth) {
       test_cli::Galio("map locate " + (*dir_ / "b").string() + " " + (*dir_ / "b").string());
   EXPECT_EQ(bad.status, 2) << bad.output;
   EXPECT_NE(bad.output.find("no map.yaml"), std::string::npos) << bad.output;
+}
+
+// `galio estimate --map`: session B found in session A's map, then tracked in it to the
+// end, its poses in the map's frame as good as the map (centimetres).
+TEST_F(RelocalizationBlock, EstimateInTheMapTracksSessionBInTheMapsFrame) {
+  const fs::path run = *dir_ / "run_b";
+  const test_cli::Result r = test_cli::Galio("estimate " + (*dir_ / "b").string() + " --map " +
+                                             (*dir_ / "run_a" / "map").string() + " --out " +
+                                             run.string() + " --overwrite");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("map_found"), std::string::npos) << r.output;
+  const Trajectory truth = ReadTum((*dir_ / "b" / "ground_truth.tum").string());
+  const Trajectory in_map = ReadTum((run / "trajectory_map.tum").string());
+  const Trajectory odometry = ReadTum((run / "trajectory_odometry.tum").string());
+  // Every revolution is put in the map, those before the find through the odometry.
+  EXPECT_GE(in_map.size(), odometry.size() - 2);
+  const AssociatedPoses pairs = AssociateByTime(truth, in_map, 0.01);
+  ASSERT_GE(pairs.t.size(), in_map.size() - 2);
+  double sum = 0, worst = 0;
+  for (size_t i = 0; i < pairs.t.size(); ++i) {
+    const double e = Error(pairs.T_world_estimate[i], *T_map_world_ * pairs.T_world_truth[i]).first;
+    sum += e;
+    worst = std::max(worst, e);
+  }
+  const double mean = sum / pairs.t.size();
+  std::printf("session B in the map: mean %.3f m, max %.3f m over %zu poses\n", mean, worst,
+              pairs.t.size());
+  // T_map_world_ is fitted on session A's estimate (a few centimetres off the truth); the
+  // tracker's registrations against the map add about as much again.
+  EXPECT_LT(mean, 0.1);
+  EXPECT_LT(worst, 0.3);
+  // map_tracking.csv: tracking from the find on, almost every revolution registered.
+  std::ifstream csv((run / "map_tracking.csv").string());
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("t,state,attempt,registered,", 0), 0u);
+  int tracking = 0, registered = 0;
+  while (std::getline(csv, line)) {
+    if (line.find(",tracking,") == std::string::npos) continue;
+    ++tracking;
+    registered += line.find(",tracking,,1,") != std::string::npos;
+  }
+  EXPECT_GE(tracking, static_cast<int>(odometry.size()) - 40);  // found within 4 s
+  EXPECT_GE(registered, tracking * 9 / 10);
+  // A bad map is an input error before anything is written.
+  const fs::path bad_run = *dir_ / "run_bad";
+  const test_cli::Result bad =
+      test_cli::Galio("estimate " + (*dir_ / "b").string() + " --map " + (*dir_ / "b").string() +
+                      " --out " + bad_run.string());
+  EXPECT_EQ(bad.status, 2) << bad.output;
+  EXPECT_NE(bad.output.find("no map.yaml"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(bad_run));
+}
+
+// After the odometry is re-anchored (a recovery) the tracker searches again and finds the
+// vehicle anew; a query far from every keyframe is never taken.
+TEST_F(RelocalizationBlock, TheTrackerRelocalisesAfterAReset) {
+  MapTrackingConfig config;
+  config.search_every = 1;
+  MapTracker tracker(map_->keyframes, config, RelocalizationConfig());
+  int found_at = -1, refound_at = -1;
+  for (size_t i = 0; i < queries_->size(); ++i) {
+    const Query& q = (*queries_)[i];
+    // The queries are 2 s apart, too far for tracking from one to the next: tracking may
+    // lose them, which is a search again as a reset is.
+    const MapTrackResult r = tracker.Update(q.features_imu, q.T_odom_imu);
+    if (r.relocalized) {
+      EXPECT_LT(Error(*r.T_map_imu, *T_map_world_ * q.T_world_imu_true).first, 0.3);
+      if (found_at < 0) {
+        found_at = static_cast<int>(i);
+        tracker.Reset();
+        EXPECT_EQ(tracker.state(), MapTrackState::kSearching);
+      } else if (refound_at < 0) {
+        refound_at = static_cast<int>(i);
+      }
+    }
+  }
+  EXPECT_GE(found_at, 0);
+  EXPECT_GT(refound_at, found_at);
 }
 
 }  // namespace
