@@ -1,6 +1,7 @@
 #include "apps/estimate_command.h"
 
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -32,7 +33,8 @@ PipelineOptions PipelineOptionsFor(const EstimateOptions& o, const DatasetInfo& 
                                    std::shared_ptr<const SessionMap> map) {
   PipelineOptions po;
   po.quiet = o.quiet;
-  po.dataset = o.dataset;
+  // Absolute, so that a saved map names its sessions' datasets wherever it is read from.
+  po.dataset = std::filesystem::absolute(o.dataset).lexically_normal().string();
   po.start_time_utc = info.start_time_utc;
   po.galio_version = GALIO_VERSION;
   po.write_map = o.write_map;
@@ -43,6 +45,7 @@ PipelineOptions PipelineOptionsFor(const EstimateOptions& o, const DatasetInfo& 
   }
   po.map = std::move(map);
   po.map_dir = o.map_dir;
+  po.extend = o.extend;
   return po;
 }
 
@@ -139,6 +142,15 @@ void PrintSummary(const EstimateOptions& o, const PipelineSummary& s, size_t rev
     if (s.map->found_t) std::printf(", first at t = %.1f s", *s.map->found_t);
     std::printf(", lost %d times; %.1f ms per tracked revolution (median), %zu map points\n",
                 s.map->lost, s.map->median_ms, s.map->map_points);
+    if (s.extended_map) {
+      const MapExtensionReport& x = s.extension;
+      std::printf(
+          "extend: %s now has %zu sessions: %d keyframes added, %d of places it had dropped, "
+          "%d inter-session edges; georeference from %d sessions, sigma %.2f %.2f %.2f m\n",
+          o.map_dir.c_str(), s.extended_map->sessions.size(), x.keyframes_added, x.duplicates,
+          x.inter_session_edges, x.georeference.sessions, x.georeference.sigma_m.x(),
+          x.georeference.sigma_m.y(), x.georeference.sigma_m.z());
+    }
   } else if (gps) {
     std::printf("gps: %d fixes, %d used, %d rejected%s\n", s.gps_fixes, s.gps_used, s.gps_rejected,
                 s.gps_aligned ? "" : " (never aligned)");
@@ -177,6 +189,8 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   }
   if (o.dataset.empty()) throw ConfigError("DATASET is required");
   if (o.out_dir.empty()) throw ConfigError("--out RUN is required");
+  if (o.extend && o.map_dir.empty()) throw ConfigError("--extend needs --map MAPDIR");
+  if (o.extend && !o.write_map) throw ConfigError("--extend and --no-map contradict each other");
   const DatasetReader dataset = ReadingInput([&] { return DatasetReader(o.dataset); });
   std::optional<GpsInput> gps;
   if (!o.no_gps) gps = ReadingInput([&] { return ReadGpsInput(dataset); });
@@ -206,6 +220,11 @@ EstimateSummary RunEstimate(const EstimateOptions& o) {
   const PipelineSummary s = pipeline.Finish();
   ThrowIfStopRequested();  // the last moment the run can still leave nothing behind
   run.Commit();
+  if (s.extended_map) {
+    // After the run's own outputs: a run that failed leaves the map as it was, and the
+    // generations of maps/map_store.h leave it whole whatever happens while writing.
+    WriteSessionMap(o.map_dir, *s.extended_map);
+  }
   if (!o.quiet) PrintSummary(o, s, n, gps.has_value(), faults);
   EstimateSummary summary = Summarize(s);
   summary.skipped_revolutions = static_cast<int>(faults.skipped_revolutions());
@@ -232,6 +251,8 @@ void AddEstimateCommand(CLI::App* app) {
       "do not build map.pcd (odometry benchmarks)");
   cmd->add_option("--map", options->map_dir,
                   "localise in this saved map (RUN/map of an earlier run): outputs in its frame");
+  cmd->add_flag("--extend", options->extend,
+                "with --map: add this session to the map (in place, at the end of the run)");
   cmd->add_flag("--print-config", options->print_config,
                 "print every parameter with its value, unit and range, then exit");
   cmd->callback([options] {

@@ -23,6 +23,7 @@ struct EstimateOptions {
   bool write_map = true;  // map.pcd (the baselines of `galio run` skip it)
   double duration_s = 0;  // [s] 0: the whole dataset
   std::string map_dir;    // localise in this saved map (RUN/map of an earlier run)
+  bool extend = false;    // and add the session to it (written in place at the end)
 };
 
 struct EstimateSummary {

@@ -6,6 +6,8 @@
 #include <string>
 
 #include "apps/map_locate.h"
+#include "apps/map_merge.h"
+#include "apps/map_truth.h"
 #include "common/params.h"
 #include "drivers/files/map_io.h"
 #include "maps/map_store.h"
@@ -17,11 +19,13 @@ namespace {
 struct MapOptions {
   std::string map_dir;
   std::string out;
+  bool check_truth = false;
 };
 
 void RunInfo(const MapOptions& o) {
   const SessionMap map = ReadSessionMap(o.map_dir);
   std::printf("map %s\n%s", o.map_dir.c_str(), MapSummaryText(map).c_str());
+  if (o.check_truth) std::printf("%s", MapTruthText(map).c_str());
 }
 
 void RunExport(const MapOptions& o) {
@@ -29,7 +33,14 @@ void RunExport(const MapOptions& o) {
   if (ext != ".pcd" && ext != ".ply") {
     throw ConfigError("--out '" + o.out + "': the file must end in .pcd or .ply");
   }
-  const SessionMap map = ReadSessionMap(o.map_dir);
+  SessionMap map = ReadSessionMap(o.map_dir);
+  // The dense map is kept in the map frame; the export is in its ENU.
+  for (MapPoint& p : map.dense.points) {
+    const Eigen::Vector3d q = map.georeference.T_enu_map * Eigen::Vector3d(p.x, p.y, p.z);
+    p.x = static_cast<float>(q.x());
+    p.y = static_cast<float>(q.y());
+    p.z = static_cast<float>(q.z());
+  }
   if (ext == ".pcd") {
     WriteMapPcd(o.out, map.dense);
   } else {
@@ -48,6 +59,8 @@ void AddMapCommand(CLI::App* app) {
   CLI::App* info =
       cmd->add_subcommand("info", "Sessions, extent, keyframes, pose graph and georeference");
   info->add_option("MAPDIR", info_options->map_dir, "a saved map (RUN/map)")->required();
+  info->add_flag("--check-truth", info_options->check_truth,
+                 "simulated data: the keyframes' error against their sessions' ground truth");
   info->callback([info_options] { RunInfo(*info_options); });
   auto export_options = std::make_shared<MapOptions>();
   CLI::App* exp = cmd->add_subcommand("export", "The dense map as a PCD or PLY file");
@@ -55,6 +68,7 @@ void AddMapCommand(CLI::App* app) {
   exp->add_option("--out", export_options->out, "FILE.pcd or FILE.ply")->required();
   exp->callback([export_options] { RunExport(*export_options); });
   AddMapLocateCommand(cmd);
+  AddMapMergeCommand(cmd);
 }
 
 }  // namespace galio

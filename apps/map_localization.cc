@@ -39,10 +39,41 @@ MapLocalization::~MapLocalization() {
   if (csv_) std::fclose(csv_);
 }
 
-void MapLocalization::SetPrior(const Eigen::Vector2d& enu_xy) {
-  const Eigen::Vector3d p =
-      map_->georeference.T_enu_map.inverse() * Eigen::Vector3d(enu_xy.x(), enu_xy.y(), 0);
+void MapLocalization::AddFix(const GpsMeasurement& fix) {
+  const Eigen::Vector3d p = map_->georeference.T_enu_map.inverse() * fix.p_enu;
   prior_map_xy_ = p.head<2>();
+  fixes_.push_back(fix);
+}
+
+MapExtensionReport MapLocalization::Extend(const SessionMapRecorder& recorder,
+                                           const SessionMapInput& meta, MapCloud dense,
+                                           const MapExtensionConfig& config,
+                                           SessionMap* map) const {
+  const Georeference& g = map_->georeference;
+  const Eigen::Isometry3d T_map_enu = g.T_enu_map.inverse();
+  Trajectory in_map = meta.final_poses;
+  for (StampedPose& p : in_map) p.T_world_body = T_map_enu * p.T_world_body;
+  for (MapPoint& p : dense.points) {
+    const Eigen::Vector3d q = T_map_enu * Eigen::Vector3d(p.x, p.y, p.z);
+    p.x = static_cast<float>(q.x());
+    p.y = static_cast<float>(q.y());
+    p.z = static_cast<float>(q.z());
+  }
+  // The fixes stay in the map's ENU; their antenna_map comes from the poses in the map frame.
+  SessionMapInput in{in_map};
+  in.georeferenced = g.georeferenced;
+  in.latitude_deg = g.latitude_deg;
+  in.longitude_deg = g.longitude_deg;
+  in.altitude_m = g.altitude_m;
+  if (g.georeferenced) in.measurements = &fixes_;
+  in.gnss_lever_arm_m = meta.gnss_lever_arm_m;
+  in.dataset = meta.dataset;
+  in.start_time_utc = meta.start_time_utc;
+  in.galio_version = meta.galio_version;
+  const SessionMap addition = recorder.Build(in, std::move(dense));
+  std::vector<bool> registered;
+  for (const MapKeyframe& k : addition.keyframes) registered.push_back(RegisteredAt(k.t));
+  return ExtendMap(addition, registered, config, map);
 }
 
 std::optional<Eigen::Isometry3d> MapLocalization::Add(double t, const FeatureCloud& features_imu,
@@ -68,6 +99,7 @@ std::optional<Eigen::Isometry3d> MapLocalization::Add(double t, const FeatureClo
   Say(t, r);
   trajectory_.Add(t, T_odom_imu, segment_,
                   r.registered ? r.T_map_imu : std::optional<Eigen::Isometry3d>());
+  if (r.registered) registered_t_.push_back(t);
   if (r.T_map_imu) {
     ++summary_.revolutions;
     summary_.registered += r.registered;
@@ -103,6 +135,11 @@ void MapLocalization::Say(double t, const MapTrackResult& r) {
     events_->Add({t, 0, "map_lost", "searching", detail});
     ++summary_.lost;
   }
+}
+
+bool MapLocalization::RegisteredAt(double t) const {
+  const auto it = std::lower_bound(registered_t_.begin(), registered_t_.end(), t - 1e-6);
+  return it != registered_t_.end() && *it <= t + 1e-6;
 }
 
 void MapLocalization::TransformOdometry(const Eigen::Isometry3d& T_new_old) {

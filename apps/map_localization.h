@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 
+#include "apps/session_map_recorder.h"
 #include "common/run_events.h"
 #include "common/stamped_pose.h"
 #include "drivers/files/staged_directory.h"
@@ -45,20 +46,30 @@ class MapLocalization {
   MapLocalization(const MapLocalization&) = delete;
   MapLocalization& operator=(const MapLocalization&) = delete;
 
-  // A horizontal position in the map's ENU (a receiver fix): the next searches look near it.
-  void SetPrior(const Eigen::Vector2d& enu_xy);
+  // A receiver fix in the map's ENU: the next searches look near it, and --extend adds it to
+  // the map with the session.
+  void AddFix(const GpsMeasurement& fix);
   // One revolution; returns its pose in the map's ENU when tracking, and the tracker's time.
   std::optional<Eigen::Isometry3d> Add(double t, const FeatureCloud& features_imu,
                                        const Eigen::Isometry3d& T_odom_imu, bool recovered,
                                        double* ms);
   void TransformOdometry(const Eigen::Isometry3d& T_new_old);
   bool tracking() const { return tracker_.state() == MapTrackState::kTracking; }
+  // Whether the revolution at t (to a microsecond) was registered against the map.
+  bool RegisteredAt(double t) const;
 
   // Every revolution that can be put in the map, in the map's ENU (map_frame_trajectory.h);
   // empty when the vehicle was never found. Writes trajectory_map.tum, origin.yaml and
   // trajectory_wgs84.csv, closes map_tracking.csv.
   Trajectory Finish();
   MapLocalizationSummary summary() const;
+  // --extend, after Finish(): the run's session (keyframes from `recorder`, at the final poses
+  // in the map frame; the fixes; `dense` in the map's ENU) added to *map (map_extension.h).
+  // `meta` gives the final poses (the map's ENU, as Finish() returned them), the dataset and
+  // version, and the lever arm.
+  MapExtensionReport Extend(const SessionMapRecorder& recorder, const SessionMapInput& meta,
+                            MapCloud dense, const MapExtensionConfig& config,
+                            SessionMap* map) const;
   const SessionMap& map() const { return *map_; }
 
  private:
@@ -77,6 +88,8 @@ class MapLocalization {
   std::FILE* csv_ = nullptr;
   MapLocalizationSummary summary_;
   std::vector<double> ms_;
+  std::vector<double> registered_t_;  // in time order
+  std::vector<GpsMeasurement> fixes_;
 };
 
 }  // namespace galio

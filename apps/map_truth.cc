@@ -12,18 +12,61 @@
 
 namespace galio {
 
+namespace {
+
+// The keyframes of session s with the truth at their times (empty when its truth is not
+// where map.yaml says).
+AssociatedPoses SessionOnTruth(const SessionMap& map, const MapSession& s) {
+  const std::string path = s.dataset + "/ground_truth.tum";
+  if (s.dataset.empty() || !std::ifstream(path).good()) return {};
+  const Trajectory truth = ReadingInput([&] { return ReadTum(path); });
+  Trajectory keyframes;
+  for (const MapKeyframe& k : map.keyframes) {
+    if (k.session == s.id) keyframes.push_back({k.t, k.T_map_imu});
+  }
+  return AssociateByTime(truth, keyframes, 0.01);
+}
+
+}  // namespace
+
+std::string MapTruthText(const SessionMap& map) {
+  const MapTruthAlignment a = AlignMapToTruth(map);
+  std::string out;
+  char line[256];
+  double sum = 0, worst = 0;
+  int n = 0;
+  for (const MapSession& s : map.sessions) {
+    const AssociatedPoses pairs = SessionOnTruth(map, s);
+    if (pairs.t.empty()) continue;
+    double session_sum = 0, session_worst = 0;
+    for (size_t i = 0; i < pairs.t.size(); ++i) {
+      const Eigen::Vector3d p_enu =
+          map.georeference.T_enu_map * pairs.T_world_estimate[i].translation();
+      const double e = (p_enu - pairs.T_world_truth[i].translation()).norm();
+      session_sum += e;
+      session_worst = std::max(session_worst, e);
+    }
+    std::snprintf(line, sizeof line,
+                  "  session %d: %zu keyframes, ENU error mean %.3f m, max %.3f m\n", s.id,
+                  pairs.t.size(), session_sum / pairs.t.size(), session_worst);
+    out += line;
+    sum += session_sum;
+    n += static_cast<int>(pairs.t.size());
+    worst = std::max(worst, session_worst);
+  }
+  std::snprintf(line, sizeof line,
+                "truth: absolute ENU error of %d keyframes mean %.3f m, max %.3f m; shape "
+                "(SE(3)-aligned) %.4f m RMS\n",
+                n, n ? sum / n : 0.0, worst, a.rms_m);
+  return line + out;
+}
+
 MapTruthAlignment AlignMapToTruth(const SessionMap& map) {
   std::vector<Eigen::Vector3d> p_map, p_world;
   MapTruthAlignment a;
   for (const MapSession& s : map.sessions) {
-    const std::string path = s.dataset + "/ground_truth.tum";
-    if (s.dataset.empty() || !std::ifstream(path).good()) continue;
-    const Trajectory truth = ReadingInput([&] { return ReadTum(path); });
-    Trajectory keyframes;
-    for (const MapKeyframe& k : map.keyframes) {
-      if (k.session == s.id) keyframes.push_back({k.t, k.T_map_imu});
-    }
-    const AssociatedPoses pairs = AssociateByTime(truth, keyframes, 0.01);
+    const AssociatedPoses pairs = SessionOnTruth(map, s);
+    if (pairs.t.empty() && !std::ifstream(s.dataset + "/ground_truth.tum").good()) continue;
     for (size_t i = 0; i < pairs.t.size(); ++i) {
       p_map.push_back(pairs.T_world_estimate[i].translation());
       p_world.push_back(pairs.T_world_truth[i].translation());

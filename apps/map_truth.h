@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <string>
 
 #include "estimator/mapping/session_map.h"
 
@@ -22,5 +23,12 @@ struct MapTruthAlignment {
 
 // Throws InputError when no session's truth can be read or too few keyframes overlap it.
 MapTruthAlignment AlignMapToTruth(const SessionMap& map);
+
+// The map's absolute error, for `galio map info --check-truth`: each keyframe in ENU
+// (T_enu_map T_map_imu) against its session's truth at its time, per session and in all
+// (the simulator's world frame is the ENU of the scene's origin, the map's origin when the
+// sessions' datasets declared it), and the map's shape error (AlignMapToTruth's RMS).
+// Text lines; throws InputError as AlignMapToTruth does.
+std::string MapTruthText(const SessionMap& map);
 
 }  // namespace galio

@@ -40,12 +40,13 @@ RunPipeline::RunPipeline(const EstimatorConfig& config, const Eigen::Isometry3d&
       run_(run),
       estimator_(WithVelocityAiding(config, options.use_gps), T_imu_lidar),
       graph_(config.gps, gnss_lever_arm_m),
+      gnss_lever_arm_m_(gnss_lever_arm_m),
       printer_(options.name, stderr, !options.quiet) {
   events_.SetListener([this](const RunEvent& e) { printer_(e); });
   if (options.write_map) {
     map_.emplace(config.map_output, T_imu_lidar);
     map_keyframes_.emplace(config.map_output.keyframes);
-    if (!options.map) session_map_.emplace(config.loop, config.gps);
+    if (!options.map || options.extend) session_map_.emplace(config.loop, config.gps);
   }
   if (options.map) {
     in_map_.emplace(options.map, options.map_dir, config, run, &events_);
@@ -258,7 +259,7 @@ std::optional<Eigen::Isometry3d> RunPipeline::TrackInMap(const ScanEstimate& e, 
   while (!pending_fixes_.empty() && pending_fixes_.front().t <= e.t) {
     // A map without a georeference is in its first session's odometry frame: no prior.
     if (options_.map->georeference.georeferenced) {
-      in_map_->SetPrior(pending_fixes_.front().p_enu.head<2>());
+      in_map_->AddFix(pending_fixes_.front());
     }
     pending_fixes_.pop_front();
   }
@@ -347,15 +348,7 @@ PipelineSummary RunPipeline::Finish() {
     summary.smoother_ms = smoother_->solve_ms();
   }
   if (in_map_) {
-    final_poses = in_map_->Finish();
-    summary.map = in_map_->summary();
-    if (final_poses.empty()) {
-      std::fprintf(stderr,
-                   "%s: warning: the vehicle was never found in the map %s; trajectory.tum is "
-                   "in the odometry frame\n",
-                   options_.name.c_str(), options_.map_dir.c_str());
-      final_poses = odometry_;
-    }
+    final_poses = FinishInMap(&summary);
   } else if (options_.use_gps) {
     if (!graph_.Finish()) {
       std::fprintf(stderr,
@@ -388,6 +381,8 @@ PipelineSummary RunPipeline::Finish() {
   WriteTum(run_.Path("trajectory_online.tum"), online_);
   if (options_.use_gps || in_map_) WriteTum(run_.Path("trajectory_odometry.tum"), odometry_);
   if (options_.write_map) WriteMap(final_poses);
+  summary.extended_map = extended_map_;
+  summary.extension = extension_;
   summary.revolutions = static_cast<int>(ms_.size());
   std::vector<double> ms = ms_;
   std::sort(ms.begin(), ms.end());
@@ -456,7 +451,37 @@ void RunPipeline::WriteMap(const Trajectory& poses) {
   // batch run ends it between two scans.
   MapCloud map = map_->Finish().Build(pose_at, nullptr, ThrowIfStopRequested);
   WriteMapPcd(run_.Path("map.pcd"), map);
-  if (session_map_) WriteSessionMap(poses, std::move(map));
+  if (in_map_ && session_map_) {
+    ExtendMap(poses, std::move(map));
+  } else if (session_map_) {
+    WriteSessionMap(poses, std::move(map));
+  }
+}
+
+Trajectory RunPipeline::FinishInMap(PipelineSummary* summary) {
+  Trajectory poses = in_map_->Finish();
+  summary->map = in_map_->summary();
+  if (options_.extend && poses.empty()) {
+    throw std::runtime_error("--extend: the vehicle was never found in the map " +
+                             options_.map_dir + ", so nothing can be added to it");
+  }
+  if (!poses.empty()) return poses;
+  std::fprintf(stderr,
+               "%s: warning: the vehicle was never found in the map %s; trajectory.tum is in "
+               "the odometry frame\n",
+               options_.name.c_str(), options_.map_dir.c_str());
+  return odometry_;
+}
+
+void RunPipeline::ExtendMap(const Trajectory& poses, MapCloud dense) {
+  SessionMapInput meta{poses};
+  meta.gnss_lever_arm_m = gnss_lever_arm_m_;
+  meta.dataset = options_.dataset;
+  meta.start_time_utc = options_.start_time_utc;
+  meta.galio_version = options_.galio_version.empty() ? "unknown" : options_.galio_version;
+  extended_map_ = std::make_shared<SessionMap>(in_map_->map());
+  extension_ = in_map_->Extend(*session_map_, meta, std::move(dense), config_.map_extension,
+                               extended_map_.get());
 }
 
 void RunPipeline::WriteSessionMap(const Trajectory& poses, MapCloud dense) const {
@@ -474,7 +499,11 @@ void RunPipeline::WriteSessionMap(const Trajectory& poses, MapCloud dense) const
   in.dataset = options_.dataset;
   in.start_time_utc = options_.start_time_utc;
   in.galio_version = options_.galio_version.empty() ? "unknown" : options_.galio_version;
-  galio::WriteSessionMap(run_.Path("map"), session_map_->Build(in, std::move(dense)));
+  in.gnss_lever_arm_m = gnss_lever_arm_m_;
+  SessionMap map = session_map_->Build(in, std::move(dense));
+  // One session: the georeference is its fixes', as uncertain as its receiver's common offset.
+  EstimateGeoreference(config_.map_extension.georeference, &map);
+  galio::WriteSessionMap(run_.Path("map"), map);
 }
 
 }  // namespace galio

@@ -58,6 +58,9 @@ struct PipelineOptions {
   // and the fixes only a search prior; no RUN/map/ of the session.
   std::shared_ptr<const SessionMap> map;
   std::string map_dir;
+  // With `map` and write_map: the session added to it (map_extension.h), handed back in
+  // PipelineSummary::extended_map for the caller to write.
+  bool extend = false;
 };
 
 struct PipelineSummary {
@@ -76,6 +79,8 @@ struct PipelineSummary {
   std::vector<RunEvent> events;               // what the run survived, in time order
   std::map<std::string, int> event_counts;    // by kind
   std::optional<MapLocalizationSummary> map;  // runs localised in a saved map
+  std::shared_ptr<SessionMap> extended_map;   // PipelineOptions::extend: the map with the run
+  MapExtensionReport extension;
 };
 
 class RunPipeline {
@@ -149,6 +154,10 @@ class RunPipeline {
   void WriteGpsOutputs(const Trajectory& final_poses) const;
   void WriteMap(const Trajectory& poses);
   void WriteSessionMap(const Trajectory& poses, MapCloud dense) const;
+  // PipelineOptions::extend: the run as an addition to the map (poses in the map's ENU).
+  void ExtendMap(const Trajectory& poses, MapCloud dense);
+  // A run in a map: its final poses (the odometry's when never found), its summary.
+  Trajectory FinishInMap(PipelineSummary* summary);
 
   EstimatorConfig config_;
   Eigen::Isometry3d T_imu_lidar_;
@@ -165,6 +174,9 @@ class RunPipeline {
   std::optional<LocalEnu> enu_;
   std::optional<DatasetOrigin> origin_;
   std::deque<GpsMeasurement> pending_fixes_;  // not yet at or before a revolution's time
+  Eigen::Vector3d gnss_lever_arm_m_;
+  std::shared_ptr<SessionMap> extended_map_;
+  MapExtensionReport extension_;
   int gps_fixes_ = 0;
   bool start_height_set_ = false, said_aligned_ = false, said_gps_wrong_ = false;
 

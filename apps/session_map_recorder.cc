@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/units.h"
+#include "evaluation/trajectory_metrics.h"
 
 namespace galio {
 namespace {
@@ -23,6 +24,18 @@ std::optional<Eigen::Isometry3d> PoseAt(const Trajectory& poses, double t) {
                                    [](const StampedPose& p, double v) { return p.t < v; });
   if (it == poses.end() || std::abs(it->t - t) > 1e-6) return std::nullopt;
   return it->T_world_body;
+}
+
+// The pose at t between two of a trajectory sorted by time (not past either end).
+std::optional<Eigen::Isometry3d> Interpolated(const Trajectory& poses, double t) {
+  const auto it = std::lower_bound(poses.begin(), poses.end(), t,
+                                   [](const StampedPose& p, double v) { return p.t < v; });
+  if (it == poses.end()) return std::nullopt;
+  if (it == poses.begin()) {
+    if (it->t - t > 1e-6) return std::nullopt;
+    return it->T_world_body;
+  }
+  return InterpolatePose(*(it - 1), *it, t);
 }
 
 // A loop joins two revolutions; on the map it joins the keyframes nearest them, through the
@@ -126,20 +139,26 @@ SessionMap SessionMapRecorder::Build(const SessionMapInput& in, MapCloud dense) 
     map.edges.push_back(e);
   }
   if (kept.size() > 1) AddLoopEdges(in, &map);
+  const auto add_fix = [&](const GpsMeasurement& m, bool used) {
+    const std::optional<Eigen::Isometry3d> T = Interpolated(in.final_poses, m.t);
+    if (!T) return;  // before the first or after the last pose: not on the map
+    MapFix f;
+    f.session = session.id;
+    f.t = m.t;
+    f.antenna_enu = m.p_enu;
+    f.antenna_map = *T * in.gnss_lever_arm_m;
+    f.sigma_h_m = m.sigma_m.head<2>().maxCoeff();
+    f.sigma_v_m = m.sigma_m.z();
+    f.used = used;
+    map.fixes.push_back(f);
+  };
   if (in.fixes) {
-    for (const FixRecord& r : *in.fixes) {
-      MapFix f;
-      f.session = session.id;
-      f.t = r.measurement.t;
-      f.antenna_enu = r.measurement.p_enu;
-      f.sigma_h_m = r.measurement.sigma_m.head<2>().maxCoeff();
-      f.sigma_v_m = r.measurement.sigma_m.z();
-      f.used = r.verdict == FixVerdict::kAccepted;
-      map.fixes.push_back(f);
-    }
+    for (const FixRecord& r : *in.fixes) add_fix(r.measurement, r.verdict == FixVerdict::kAccepted);
   }
-  // One session cannot see its receiver's common offset (1-8 m for a low-cost receiver): the
-  // georeference's uncertainty stays unknown (-1) until sessions are merged.
+  if (in.measurements) {
+    for (const GpsMeasurement& m : *in.measurements) add_fix(m, true);
+  }
+  // The georeference's uncertainty: the caller's (estimator/mapping/georeference.h).
   map.georeference.georeferenced = in.georeferenced;
   map.georeference.sigma_enu_m = Eigen::Vector3d::Constant(-1);
   map.dense = std::move(dense);

@@ -22,7 +22,11 @@ struct SessionMapInput {
   bool georeferenced = false;     // final_poses are in ENU of `origin`
   double latitude_deg = 0, longitude_deg = 0, altitude_m = 0;  // the ENU origin
   std::vector<LoopConstraint> loops;                           // the graph's accepted loop closures
-  const std::vector<FixRecord>* fixes = nullptr;
+  const std::vector<FixRecord>* fixes = nullptr;               // the graph's verdicts, or:
+  const std::vector<GpsMeasurement>* measurements = nullptr;   // all used (a run in a map)
+  // Where the antenna sits in the IMU frame: each fix's antenna_map is the final pose at
+  // its time (interpolated) times this.
+  Eigen::Vector3d gnss_lever_arm_m = Eigen::Vector3d::Zero();
   std::string start_time_utc, dataset, galio_version;
 };
 

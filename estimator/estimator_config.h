@@ -13,6 +13,7 @@
 #include "estimator/loop/loop_closer.h"
 #include "estimator/mapping/free_space_image.h"
 #include "estimator/mapping/map_builder.h"
+#include "estimator/mapping/map_extension.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/recovery/lockout_detector.h"
 #include "estimator/recovery/sensor_gaps.h"
@@ -59,6 +60,7 @@ struct EstimatorConfig {
   MapBuilderConfig map_output;          // the saved map (map.pcd)
   RelocalizationConfig relocalization;  // finding the vehicle in a saved map (--map)
   MapTrackingConfig map_tracking;       // following it there once found (--map)
+  MapExtensionConfig map_extension;     // adding to it (--extend, galio map merge)
 
   template <class V>
   void VisitParams(V& v) {
@@ -104,6 +106,7 @@ struct EstimatorConfig {
     v.Group("map_output", &map_output);
     v.Group("relocalization", &relocalization);
     v.Group("map_tracking", &map_tracking);
+    v.Group("map_extension", &map_extension);
   }
 };
 

@@ -9,7 +9,8 @@
 
 namespace galio {
 
-inline constexpr int kMapFormatVersion = 1;
+// 2: fixes.csv gained the antenna's position in the map frame (map_x, map_y, map_z).
+inline constexpr int kMapFormatVersion = 2;
 
 // The file's bytes for map's keyframes and edges.
 std::string MapKeyframesBytes(const SessionMap& map);

@@ -34,14 +34,17 @@ std::string GenerationName(const char* stem, int generation, const char* ext) {
 
 // ---- fixes.csv ----
 
+const std::string kFixesHeader =
+    "session,t,east,north,up,sigma_h_m,sigma_v_m,used,map_x,map_y,map_z";
+
 std::string FixesText(const SessionMap& map) {
   std::ostringstream out;
   out.precision(10);
-  out << "session,t,east,north,up,sigma_h_m,sigma_v_m,used\n";
+  out << kFixesHeader << '\n';
   for (const MapFix& f : map.fixes) {
     out << f.session << ',' << f.t << ',' << f.antenna_enu.x() << ',' << f.antenna_enu.y() << ','
         << f.antenna_enu.z() << ',' << f.sigma_h_m << ',' << f.sigma_v_m << ',' << (f.used ? 1 : 0)
-        << '\n';
+        << ',' << f.antenna_map.x() << ',' << f.antenna_map.y() << ',' << f.antenna_map.z() << '\n';
   }
   return out.str();
 }
@@ -51,22 +54,24 @@ void ParseFixes(const std::string& path, SessionMap* map) {
   if (!in) throw InputError("map file '" + path + "': cannot be read");
   std::string line;
   std::getline(in, line);
-  if (line != "session,t,east,north,up,sigma_h_m,sigma_v_m,used") {
+  if (line != kFixesHeader) {
     throw InputError("map file '" + path + "': line 1: not the fixes header");
   }
   for (int number = 2; std::getline(in, line); ++number) {
     std::istringstream row(line);
     MapFix f;
-    char c[7];
+    char c[10];
     int used = 0;
     row >> f.session >> c[0] >> f.t >> c[1] >> f.antenna_enu.x() >> c[2] >> f.antenna_enu.y() >>
-        c[3] >> f.antenna_enu.z() >> c[4] >> f.sigma_h_m >> c[5] >> f.sigma_v_m >> c[6] >> used;
+        c[3] >> f.antenna_enu.z() >> c[4] >> f.sigma_h_m >> c[5] >> f.sigma_v_m >> c[6] >> used >>
+        c[7] >> f.antenna_map.x() >> c[8] >> f.antenna_map.y() >> c[9] >> f.antenna_map.z();
     bool commas = true;
     for (char x : c) commas = commas && x == ',';
     if (!row || !commas || (used != 0 && used != 1) || !std::isfinite(f.t) ||
-        !f.antenna_enu.allFinite() || !(f.sigma_h_m >= 0) || !(f.sigma_v_m >= 0)) {
-      throw InputError("map file '" + path + "': line " + std::to_string(number) +
-                       ": not a fix (session,t,east,north,up,sigma_h_m,sigma_v_m,used)");
+        !f.antenna_enu.allFinite() || !f.antenna_map.allFinite() || !(f.sigma_h_m >= 0) ||
+        !(f.sigma_v_m >= 0)) {
+      throw InputError("map file '" + path + "': line " + std::to_string(number) + ": not a fix (" +
+                       kFixesHeader + ")");
     }
     f.used = used == 1;
     map->fixes.push_back(f);
@@ -204,7 +209,9 @@ void ParseManifest(const Manifest& m, SessionMap* map) {
   if (version != kMapFormatVersion) {
     m.Fail("version", std::to_string(version) + ": this galio reads version " +
                           std::to_string(kMapFormatVersion) +
-                          (version > kMapFormatVersion ? " (the map is newer)" : ""));
+                          (version > kMapFormatVersion
+                               ? " (the map is newer)"
+                               : " (the map is older: build it again with galio estimate)"));
   }
   Georeference& g = map->georeference;
   g.georeferenced = m.Get<bool>("georeference.georeferenced");

@@ -13,7 +13,11 @@ std::string Format(const char* format, double a, double b = 0, double c = 0, dou
 }
 
 std::string Sigma(const Eigen::Vector3d& s) {
-  if (s.minCoeff() < 0) return "not estimated";
+  if (s.head<2>().minCoeff() < 0) return "not estimated";
+  if (s.z() < 0) {
+    return Format("%.2f / %.2f m (east / north, 1 sigma; the height is the first session's)", s.x(),
+                  s.y(), 0, 0);
+  }
   return Format("%.2f / %.2f / %.2f m (east / north / up, 1 sigma)", s.x(), s.y(), s.z());
 }
 
@@ -27,8 +31,11 @@ std::string MapSummaryText(const SessionMap& map) {
   out +=
       Format("origin %.8f, %.8f, %.2f m (WGS84)\n", g.latitude_deg, g.longitude_deg, g.altitude_m);
   out += "  uncertainty: " + Sigma(g.sigma_enu_m);
-  if (g.sigma_enu_m.minCoeff() < 0 && g.georeferenced && map.sessions.size() == 1) {
-    out += " (one session cannot see its receiver's common offset, typically 1-8 m)";
+  int estimated = 0;
+  for (const MapSession& s : map.sessions) estimated += s.gps_offset_sigma_m.x() >= 0;
+  if (g.sigma_enu_m.x() >= 0) {
+    out += Format(", from %.0f sessions' fixes (each receiver's common offset averaged down)",
+                  estimated, 0, 0, 0);
   }
   out += "\n";
   // Per session: keyframes, their path and time span, fixes used of given.
@@ -59,10 +66,10 @@ std::string MapSummaryText(const SessionMap& map) {
            Format("%.0f m and %.0f s", path_m[s.id], last_t[s.id] - first_t[s.id]) + ", " +
            std::to_string(used[s.id]) + " of " + std::to_string(fixes[s.id]) +
            " fixes used; GPS offset " +
-           (s.gps_offset_sigma_m.minCoeff() < 0
+           (s.gps_offset_sigma_m.x() < 0
                 ? std::string("not estimated")
-                : Format("%.2f, %.2f, %.2f m", s.gps_offset_enu_m.x(), s.gps_offset_enu_m.y(),
-                         s.gps_offset_enu_m.z())) +
+                : Format("%.2f, %.2f m (sigma %.2f m)", s.gps_offset_enu_m.x(),
+                         s.gps_offset_enu_m.y(), s.gps_offset_sigma_m.x(), 0)) +
            "\n     from " + s.dataset + " (galio " + s.galio_version + ")\n";
   }
   out += "keyframes: " + std::to_string(map.keyframes.size());

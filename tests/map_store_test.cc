@@ -11,6 +11,7 @@
 #include <random>
 
 #include "common/input_error.h"
+#include "maps/keyframe_file.h"
 
 namespace fs = std::filesystem;
 
@@ -78,6 +79,7 @@ SessionMap TwoSessions(int keyframes_per_session, uint64_t seed) {
       fix.session = s;
       fix.t = f.t;
       fix.antenna_enu = f.T_map_imu.translation() + Eigen::Vector3d(1, 2, 3);
+      fix.antenna_map = f.T_map_imu.translation() + Eigen::Vector3d(0.1, -0.2, 0.7);
       fix.sigma_h_m = 2.5;
       fix.sigma_v_m = 5;
       fix.used = k % 3 != 0;
@@ -141,6 +143,7 @@ void ExpectEqual(const SessionMap& a, const SessionMap& b) {
     EXPECT_EQ(a.fixes[i].session, b.fixes[i].session);
     EXPECT_NEAR(a.fixes[i].t, b.fixes[i].t, 1e-9);
     EXPECT_LT((a.fixes[i].antenna_enu - b.fixes[i].antenna_enu).norm(), 1e-6);
+    EXPECT_LT((a.fixes[i].antenna_map - b.fixes[i].antenna_map).norm(), 1e-6);
     EXPECT_EQ(a.fixes[i].used, b.fixes[i].used);
   }
   ASSERT_EQ(a.dense.points.size(), b.dense.points.size());
@@ -235,12 +238,19 @@ TEST_F(MapStoreTest, ABadVersionIsAClearError) {
   WriteSessionMap(dir_, TwoSessions(3, 1));
   const std::string manifest = dir_ + "/map.yaml";
   std::string text = ReadText(manifest);
-  text.replace(text.find("version: 1"), 10, "version: 7");
+  const std::string current = "version: " + std::to_string(kMapFormatVersion);
+  ASSERT_NE(text.find(current), std::string::npos) << text;
+  text.replace(text.find(current), current.size(), "version: 7");
   WriteText(manifest, text);
   const std::string error = ReadError(dir_);
-  EXPECT_NE(error.find("version: 7: this galio reads version 1 (the map is newer)"),
+  EXPECT_NE(error.find("version: 7: this galio reads version " + std::to_string(kMapFormatVersion) +
+                       " (the map is newer)"),
             std::string::npos)
       << error;
+  // An older map (format 1, before the fixes' map positions) is named as older.
+  text.replace(text.find("version: 7"), 10, "version: 1");
+  WriteText(manifest, text);
+  EXPECT_NE(ReadError(dir_).find("version: 1: this galio reads version"), std::string::npos);
 }
 
 TEST_F(MapStoreTest, TruncatedOrDamagedDataIsAClearError) {

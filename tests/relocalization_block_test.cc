@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -311,6 +313,118 @@ TEST_F(RelocalizationBlock, TheTrackerRelocalisesAfterAReset) {
   }
   EXPECT_GE(found_at, 0);
   EXPECT_GT(refound_at, found_at);
+}
+
+// The first `share` of a map's keyframes, with the edges and fixes among them.
+SessionMap FirstPart(const SessionMap& map, double share) {
+  SessionMap part = map;
+  part.keyframes.resize(static_cast<size_t>(map.keyframes.size() * share));
+  const int last_id = part.keyframes.back().id;
+  const double last_t = part.keyframes.back().t;
+  part.edges.clear();
+  for (const MapEdge& e : map.edges) {
+    if (e.a <= last_id && e.b <= last_id) part.edges.push_back(e);
+  }
+  part.fixes.clear();
+  for (const MapFix& f : map.fixes) {
+    if (f.t <= last_t) part.fixes.push_back(f);
+  }
+  return part;
+}
+
+// Parses "... N keyframes added, M of places it had dropped, K inter-session edges ...".
+std::array<int, 3> ExtendCounts(const std::string& output) {
+  std::array<int, 3> n{-1, -1, -1};
+  const size_t at = output.find("extend: ");
+  if (at == std::string::npos) return n;
+  const size_t colon = output.find("sessions: ", at);
+  std::sscanf(output.c_str() + colon,
+              "sessions: %d keyframes added, %d of places it had dropped, %d", &n[0], &n[1], &n[2]);
+  return n;
+}
+
+// --extend: session B added to a map of the first half of the block adds keyframes where the
+// map had none, tied to the map's by inter-session edges, and none where it had them; a second
+// pass of the same drive adds nothing.
+TEST_F(RelocalizationBlock, ExtendingAddsTheNewPlacesOnceAndTiesThemToTheMap) {
+  const std::string part = (*dir_ / "part").string();
+  const SessionMap first_half = FirstPart(*map_, 0.5);
+  WriteSessionMap(part, first_half);
+  const std::string b = (*dir_ / "b").string();
+  const test_cli::Result r =
+      test_cli::Galio("estimate " + b + " --map " + part + " --extend --overwrite --out " +
+                      (*dir_ / "run_b_extend").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::array<int, 3> n = ExtendCounts(r.output);
+  std::printf("first pass: %d added, %d dropped, %d inter-session edges\n", n[0], n[1], n[2]);
+  const SessionMap extended = ReadSessionMap(part);
+  ASSERT_EQ(extended.sessions.size(), 2u);
+  EXPECT_EQ(extended.keyframes.size(), first_half.keyframes.size() + n[0]);
+  EXPECT_GT(n[0], 20);  // the half of the block the map lacked
+  EXPECT_GT(n[1], 20);  // the half it had
+  EXPECT_GE(n[2], 1);
+  int inter = 0;
+  for (const MapEdge& e : extended.edges) inter += e.kind == MapEdge::Kind::kInterSession;
+  EXPECT_EQ(inter, n[2]);
+  // No new keyframe piles onto a place the map had.
+  for (size_t i = first_half.keyframes.size(); i < extended.keyframes.size(); ++i) {
+    EXPECT_EQ(extended.keyframes[i].session, 2);
+    for (const MapKeyframe& k : first_half.keyframes) {
+      EXPECT_GE((k.T_map_imu.translation() - extended.keyframes[i].T_map_imu.translation()).norm(),
+                1.5);
+    }
+  }
+  // The added keyframes are where the truth says they are, in the map's frame.
+  const Trajectory truth = ReadTum((*dir_ / "b" / "ground_truth.tum").string());
+  Trajectory added;
+  for (size_t i = first_half.keyframes.size(); i < extended.keyframes.size(); ++i) {
+    added.push_back({extended.keyframes[i].t, extended.keyframes[i].T_map_imu});
+  }
+  const AssociatedPoses pairs = AssociateByTime(truth, added, 0.01);
+  ASSERT_GT(pairs.t.size(), 20u);
+  for (size_t i = 0; i < pairs.t.size(); ++i) {
+    EXPECT_LT(Error(pairs.T_world_estimate[i], *T_map_world_ * pairs.T_world_truth[i]).first, 0.3);
+  }
+  // The same drive again: every place is in the map now.
+  const test_cli::Result again =
+      test_cli::Galio("estimate " + b + " --map " + part + " --extend --overwrite --out " +
+                      (*dir_ / "run_b_extend2").string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  const std::array<int, 3> m = ExtendCounts(again.output);
+  EXPECT_LE(m[0], 3) << again.output;
+  EXPECT_EQ(ReadSessionMap(part).sessions.size(), 3u);
+}
+
+// galio map merge: a map of session B built on its own, merged into session A's, is found in
+// it and adds its sessions and fixes without piling its keyframes onto A's.
+TEST_F(RelocalizationBlock, MergingTwoMapsFindsOneInTheOther) {
+  const std::string b_map = (*dir_ / "run_b_plain").string();
+  const test_cli::Result built =
+      test_cli::Galio("estimate " + (*dir_ / "b").string() + " --overwrite --out " + b_map);
+  ASSERT_EQ(built.status, 0) << built.output;
+  const std::string merged = (*dir_ / "merged").string();
+  const test_cli::Result r = test_cli::Galio("map merge " + (*dir_ / "run_a" / "map").string() +
+                                             " " + b_map + "/map --out " + merged);
+  ASSERT_EQ(r.status, 0) << r.output;
+  int found = 0, tried = 0, agreeing = 0;
+  ASSERT_EQ(std::sscanf(r.output.c_str() + r.output.find("merge: "),
+                        "merge: %d of %d keyframes of %*s found in %*s %d agreeing", &found, &tried,
+                        &agreeing),
+            3)
+      << r.output;
+  EXPECT_GE(agreeing, 3);
+  const SessionMap m = ReadSessionMap(merged);
+  EXPECT_EQ(m.sessions.size(), 2u);
+  const SessionMap b = ReadSessionMap(b_map + "/map");
+  EXPECT_LT(m.keyframes.size(), map_->keyframes.size() + b.keyframes.size() / 4);
+  EXPECT_EQ(m.fixes.size(), map_->fixes.size() + b.fixes.size());
+  EXPECT_GE(m.georeference.sigma_enu_m.x(), 0);
+  // Not over a folder that is not a map.
+  const test_cli::Result bad =
+      test_cli::Galio("map merge " + (*dir_ / "run_a" / "map").string() + " " + b_map +
+                      "/map --out " + (*dir_ / "b").string() + " --overwrite");
+  EXPECT_NE(bad.status, 0) << bad.output;
+  EXPECT_TRUE(fs::exists(*dir_ / "b" / "meta.yaml"));
 }
 
 }  // namespace

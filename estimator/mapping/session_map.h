@@ -40,8 +40,11 @@ struct MapFix {
   int session = 0;
   double t = 0;                                           // [s] session time
   Eigen::Vector3d antenna_enu = Eigen::Vector3d::Zero();  // [m] in the map's ENU frame
-  double sigma_h_m = 0, sigma_v_m = 0;                    // the receiver's claimed sigmas [m]
-  bool used = false;                                      // accepted by the session's graph
+  // [m] where the session's estimate put the antenna at t, in the map frame: the fix's
+  // residual from the map is what the georeference is estimated from (georeference.h).
+  Eigen::Vector3d antenna_map = Eigen::Vector3d::Zero();
+  double sigma_h_m = 0, sigma_v_m = 0;  // the receiver's claimed sigmas [m]
+  bool used = false;                    // accepted by the session's graph
 };
 
 struct MapSession {
