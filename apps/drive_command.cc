@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "apps/config_loading.h"
+#include "apps/map_localization.h"
 #include "apps/option_checks.h"
 #include "apps/progress_bar.h"
 #include "apps/stop_signal.h"
@@ -41,6 +42,7 @@ struct DriveOptions {
   bool quiet = false;
   bool print_config = false;
   int threads = 0;
+  std::string map_dir;
 };
 
 void PrintSummary(const std::string& out_dir, const std::string& record_dir,
@@ -73,6 +75,8 @@ void ApplyOptions(const DriveOptions& o, DriveRequest* r) {
   LoadParams(o.config_file, o.sets, &params);
   r->record_dir = o.record_dir;
   r->overwrite = o.overwrite;
+  r->map = ReadMapForRun(o.map_dir);
+  r->map_dir = o.map_dir;
   if (o.no_map) r->write_map = false;
   r->quiet = o.quiet;
   r->threads = o.threads > 0 ? o.threads
@@ -242,6 +246,8 @@ void AddDriveCommand(CLI::App* app) {
                   "without a scenario: simulated seconds (default: the whole route)")
       ->check(FiniteNonNegative());
   cmd->add_option("--out", options->out_dir, "output run folder (a folder of runs for --suite)");
+  cmd->add_option("--map", options->map_dir,
+                  "localise in this saved map (RUN/map of an earlier run); the car steers on it");
   cmd->add_option("--record", options->record_dir,
                   "also write the drive as a dataset (replays with galio estimate)");
   cmd->add_option("--config", options->config_file,

@@ -148,6 +148,8 @@ PipelineOptions DrivePipelineOptions(const DriveRequest& r, const DatasetInfo& i
   o.origin_on_road = true;  // the scene's origin is the route's start on the road
   o.dataset = "closed-loop drive of " + r.scene + ", seed " + std::to_string(r.seed);
   o.start_time_utc = r.config.sim.start_time_utc;
+  o.map = r.map;
+  o.map_dir = r.map_dir;
   return o;
 }
 
@@ -214,6 +216,10 @@ class ClosedLoop {
   // measures only) where it lies in the world.
   std::optional<double> anchor_t_;
   std::optional<Eigen::Isometry3d> odometry_anchor_, T_world_route_;
+  // A drive in a saved map: the route's anchor in the map (fixed at the first find), the last
+  // map pose and the odometry's then.
+  std::optional<Eigen::Isometry3d> anchor_in_map_, last_in_map_;
+  Eigen::Isometry3d last_odometry_ = Eigen::Isometry3d::Identity();
   double next_measure_t_ = 0;
   int measures_ = 0, logged_ = 0;
   std::optional<double> safe_stop_t_;
@@ -331,7 +337,25 @@ void ClosedLoop::Publish(const ScanEstimate& e) {
     T_world_route_ = Levelled(session_.truth().Pose(e.t));
   }
   Eigen::Isometry3d T_out = e.state.T_world_imu, T_anchor = *odometry_anchor_;
-  if (loop_.pose != SteeringPose::kOdometry && pipeline_.last_pose()) {
+  if (r_.map && loop_.pose != SteeringPose::kOdometry) {
+    // In a saved map: the odometry until the car is found, then the map's pose. The route's
+    // anchor is put in the map once, through the odometry at the find (so the pose is
+    // continuous there); later corrections of the odometry by the map then reach the car.
+    if (pipeline_.last_pose()) {
+      if (!anchor_in_map_) {
+        anchor_in_map_ = *pipeline_.last_pose() * e.state.T_world_imu.inverse() * *odometry_anchor_;
+      }
+      T_out = *pipeline_.last_pose();
+      T_anchor = *anchor_in_map_;
+    } else if (anchor_in_map_) {  // lost again: dead-reckon from the last map pose
+      T_out = *last_in_map_ * last_odometry_.inverse() * e.state.T_world_imu;
+      T_anchor = *anchor_in_map_;
+    }
+    if (pipeline_.last_pose()) {
+      last_in_map_ = pipeline_.last_pose();
+      last_odometry_ = e.state.T_world_imu;
+    }
+  } else if (loop_.pose != SteeringPose::kOdometry && pipeline_.last_pose()) {
     T_out = *pipeline_.last_pose();
     if (const std::optional<Eigen::Isometry3d> a = pipeline_.graph().PoseAt(*anchor_t_)) {
       T_anchor = *a;

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,10 @@ struct DriveRequest {
   // faults. (A wrong extrinsic is config.closed_loop.extrinsic_error.)
   const Scenario* scenario = nullptr;
   std::vector<DeviceFault> faults;
+  // Localise in this saved map (run_pipeline.h, PipelineOptions::map): once found, the
+  // controller's pose comes from tracking in the map, not from the GPS graph.
+  std::shared_ptr<const SessionMap> map;
+  std::string map_dir;
 };
 
 // One device fault and what the estimator reported of it: the first of its events (the kinds

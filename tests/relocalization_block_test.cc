@@ -427,5 +427,29 @@ TEST_F(RelocalizationBlock, MergingTwoMapsFindsOneInTheOther) {
   EXPECT_TRUE(fs::exists(*dir_ / "b" / "meta.yaml"));
 }
 
+// galio drive --map: the car steers on its pose in session A's map, found there while it stands.
+TEST_F(RelocalizationBlock, TheClosedLoopSteersOnThePoseInTheMap) {
+  const fs::path out = *dir_ / "drive_map";
+  const test_cli::Result r = test_cli::Galio(
+      "drive --scene block --seed 23 --duration 30 --set sim.session.scene_seed=6 "
+      "--set sim.session.shuffle_traffic=true --map " +
+      (*dir_ / "run_a" / "map").string() + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("map_found"), std::string::npos) << r.output;
+  double mean = -1, max = -1;
+  const size_t at = r.output.find("localisation the controller got");
+  ASSERT_NE(at, std::string::npos) << r.output;
+  ASSERT_EQ(std::sscanf(r.output.c_str() + at,
+                        "localisation the controller got, against the truth: mean %lf m, max %lf m",
+                        &mean, &max),
+            2)
+      << r.output;
+  // In the start frame, against the truth: the map's centimetres (steering on the GPS graph's
+  // pose the same drive gets 0.030 m mean, 0.075 m max).
+  EXPECT_LT(mean, 0.03);
+  EXPECT_LT(max, 0.06);
+  EXPECT_TRUE(fs::exists(out / "map_tracking.csv"));
+}
+
 }  // namespace
 }  // namespace galio
