@@ -26,13 +26,20 @@ std::optional<Eigen::Isometry3d> PoseAt(const Trajectory& poses, double t) {
   return it->T_world_body;
 }
 
-// The pose at t between two of a trajectory sorted by time (not past either end).
-std::optional<Eigen::Isometry3d> Interpolated(const Trajectory& poses, double t) {
+// The pose at t in a trajectory sorted by time: interpolated between two, or the end pose
+// within max_outside_s of either end (a fix just before the estimator's first revolution, as
+// the vehicle stands at the start).
+std::optional<Eigen::Isometry3d> Interpolated(const Trajectory& poses, double t,
+                                              double max_outside_s = 2.0) {
+  if (poses.empty()) return std::nullopt;
   const auto it = std::lower_bound(poses.begin(), poses.end(), t,
                                    [](const StampedPose& p, double v) { return p.t < v; });
-  if (it == poses.end()) return std::nullopt;
+  if (it == poses.end()) {
+    if (t - poses.back().t > max_outside_s) return std::nullopt;
+    return poses.back().T_world_body;
+  }
   if (it == poses.begin()) {
-    if (it->t - t > 1e-6) return std::nullopt;
+    if (it->t - t > max_outside_s) return std::nullopt;
     return it->T_world_body;
   }
   return InterpolatePose(*(it - 1), *it, t);
