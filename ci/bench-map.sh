@@ -35,11 +35,11 @@ simulate() {
 # The mean position error of a run's trajectory_map.tum in the map's frame.
 in_map_error() {
   "$galio" evaluate --truth "$1/ground_truth.tum" --estimate "$2/trajectory_map.tum" \
-    --in-map "$map" | awk '/^position/ { print $4 }'
+    --in-map "$map" | awk '/^position/ { print $5 }'
 }
 abs_error() {  # the mean absolute ENU error of a run's trajectory.tum
   "$galio" evaluate --truth "$1/ground_truth.tum" --estimate "$2/trajectory.tum" --align none |
-    awk '/^position/ { print $4 }'
+    awk '/^position/ { print $5 }'
 }
 map_abs_error() {
   "$galio" map info "$map" --check-truth | awk '/^truth:/ { print $9 }'
