@@ -61,11 +61,16 @@ build_s=$(elapsed "$start")
 # test measures the sanitizer, not galio), and GpsFaultsBlock's two cases on a 111 s drive
 # (three whole-drive runs each, 12-25 s), and the closed-loop scenario suite (scenario.*: 15
 # drives of 45 s to 5 min, 128 s in Release; the closed-loop code runs in closed_loop_test's
-# short drives here). The CLI tests' error paths and short simulations stay.
+# short drives here), and the map-reuse cases on the block (RelocalizationBlock: each process
+# simulates two sessions and builds a map before its case, 200-240 s here; one case, the
+# tracker searching again after a reset, stays, so the relocaliser, the tracker and the map
+# file's reading run under the sanitizers). The CLI tests' error paths and short simulations
+# stay.
 # Also left out: the tests that read a capture with PCL's VLPGrabber (the oracle, not
 # galio): LeakSanitizer reports 2.9 KB in 4 blocks allocated inside libpcap under PCL's reader
 # thread, while galio's own pcap reader and writer tests pass with leak checking on; a libpcap
 # suppression would also hide a missing pcap_close in galio, so they are excluded instead.
+reloc='RelocalizationBlock\.(Finds|AGpsPrior|Rejects|MapLocate|EstimateInTheMap|Extending|Merging|TheClosedLoop)'
 oracle='Vlp16PclOracle\.RevolutionsMatch|Vlp16SimulatePcap\.VlpGrabberReads|Rates/Vlp16PclOracleRate\.'
 # SANITIZE_ALL=1: everything else, once (not CI's default: it is the time of the whole suite
 # multiplied by the slowdown above; a whole drive takes up to 10 minutes there, hence the timeout).
@@ -74,7 +79,7 @@ if [ "$#" -eq 0 ] && [ "${SANITIZE_ALL:-0}" = 1 ]; then
   set -- -E "^($oracle)"
   timeout=1500
 elif [ "$#" -eq 0 ]; then
-  set -- -LE slow -E "^(OdometryBlockTest\.|GpsFaultsBlock\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|scenario\.|$oracle)"
+  set -- -LE slow -E "^(OdometryBlockTest\.|GpsFaultsBlock\.|RunCli\.(SameRequest|ShortBlock)|LiveHil\.(Streamed|Recorded|Sigint)|scenario\.|$reloc|$oracle)"
 fi
 
 start=$(date +%s.%N)
