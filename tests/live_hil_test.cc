@@ -387,6 +387,35 @@ TEST_F(LiveHil, RecordedStreamsThroughTheLivePath) {
   EXPECT_LT(d.max_deg, 0.02);
 }
 
+// live --map: the recorded devices localised in a map of the same drive (built by galio
+// estimate from its dataset): found, then tracked to the end, in the map's frame.
+TEST_F(LiveHil, RecordedStreamsLocaliseInASavedMap) {
+  const fs::path ds = Simulate();
+  const Result est = Galio("estimate " + ds.string() + " --out " + (dir_ / "est").string());
+  ASSERT_EQ(est.status, 0) << est.output;
+  const YAML::Node meta = YAML::LoadFile((ds / "meta.yaml").string());
+  const double zero = ParseIso8601Utc(meta["start_time_utc"].as<std::string>()) +
+                      meta["device_streams"]["imu"]["clock_offset_s"].as<double>();
+  char set[128];
+  std::snprintf(set, sizeof set, " --set live.clock.imu_log_counter_zero_utc_s=%.6f", zero);
+  const fs::path live = dir_ / "live";
+  const Result r =
+      Galio("live --lidar " + (ds / "lidar.pcap").string() + " --imu " +
+            (ds / "imu.lpbus").string() + " --gnss " + (ds / "gnss.nmea").string() + set +
+            " --map " + (dir_ / "est" / "map").string() + " --out " + live.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("map_found"), std::string::npos) << r.output;
+  const Trajectory in_map = ReadTum((live / "trajectory_map.tum").string());
+  const Trajectory mapped = ReadTum((dir_ / "est" / "trajectory.tum").string());
+  ASSERT_GE(in_map.size(), mapped.size() - 5);
+  // The same drive: where it is in the map is where the map's own session put it.
+  const PoseDifference d = Compare(mapped, in_map);
+  std::printf("live in the map vs the map's session over %zu poses: position max %.1f mm\n",
+              d.poses, 1e3 * d.max_m);
+  EXPECT_LT(d.max_m, 0.05);
+  EXPECT_TRUE(fs::exists(live / "map_tracking.csv"));
+}
+
 TEST_F(LiveHil, MissingDeviceIsAnErrorNamingIt) {
   const std::string out = (dir_ / "run").string();
   const std::string lidar = " --lidar udp://127.0.0.1:" + std::to_string(FreeUdpPorts().first);
