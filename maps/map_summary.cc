@@ -61,9 +61,12 @@ std::string MapSummaryText(const SessionMap& map) {
   }
   out += "sessions: " + std::to_string(map.sessions.size()) + "\n";
   for (const MapSession& s : map.sessions) {
-    out += "  " + std::to_string(s.id) + ": " + s.start_time_utc + ", " +
-           std::to_string(keyframes[s.id]) + " keyframes over " +
-           Format("%.0f m and %.0f s", path_m[s.id], last_t[s.id] - first_t[s.id]) + ", " +
+    const std::string own =
+        keyframes[s.id] == 0
+            ? std::string("no keyframes of its own (the map had its places)")
+            : std::to_string(keyframes[s.id]) + " keyframes over " +
+                  Format("%.0f m and %.0f s", path_m[s.id], last_t[s.id] - first_t[s.id]);
+    out += "  " + std::to_string(s.id) + ": " + s.start_time_utc + ", " + own + ", " +
            std::to_string(used[s.id]) + " of " + std::to_string(fixes[s.id]) +
            " fixes used; GPS offset " +
            (s.gps_offset_sigma_m.x() < 0
