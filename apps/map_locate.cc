@@ -20,6 +20,7 @@
 #include "drivers/files/atomic_file.h"
 #include "drivers/files/tum_io.h"
 #include "estimator/estimator.h"
+#include "estimator/relocalization/query_accumulator.h"
 #include "estimator/relocalization/relocalization_confirmer.h"
 #include "estimator/relocalization/relocalizer.h"
 #include "evaluation/alignment.h"
@@ -143,6 +144,7 @@ void RunLocate(const LocateOptions& o) {
   std::optional<TruthCheck> check;
   if (o.check_truth) check = LoadTruthCheck(map, dataset);
   RelocalizationConfirmer confirmer(config.relocalization);
+  QueryAccumulator query(config.relocalization.query_revolutions);
   int attempts = 0, found = 0, taken = 0, wrong_found = 0, wrong_taken = 0;
   std::optional<double> first_taken, first_t;
   size_t next_imu = 0;
@@ -155,13 +157,16 @@ void RunLocate(const LocateOptions& o) {
     }
     const std::optional<ScanEstimate> e = estimator.AddScan(scan);
     if (!e) continue;
-    if (e->frame_change) confirmer.TransformOdometry(*e->frame_change);
+    if (e->frame_change) {
+      confirmer.TransformOdometry(*e->frame_change);
+      query.TransformOdometry(*e->frame_change);
+    }
+    query.Add(estimator.last_map_features(), e->state.T_world_imu);
     if (!first_t) first_t = e->t;
     if (static_cast<int>(i) % o.every != 0) continue;
     const auto start = WallClock::now();
-    const RelocalizationResult r =
-        relocalizer.Relocalize(estimator.last_map_features(), e->state.T_world_imu.rotation(),
-                               prior ? prior->At(e->t) : std::nullopt);
+    const RelocalizationResult r = relocalizer.Relocalize(
+        query.Query(), e->state.T_world_imu.rotation(), prior ? prior->At(e->t) : std::nullopt);
     const double ms = SecondsSince(start) * 1e3;
     ++attempts;
     const bool is_taken = confirmer.Add(r, e->state.T_world_imu).has_value();

@@ -36,6 +36,7 @@ MapTracker::MapTracker(const std::vector<MapKeyframe>& keyframes, const MapTrack
       relocalization_config_(relocalization),
       relocalizer_(keyframes, relocalization),
       confirmer_(relocalization),
+      query_(relocalization.query_revolutions),
       map_(WholeMap(config.map)),
       registration_(config.registration) {
   for (const MapKeyframe& k : keyframes) map_.InsertScan(k.features_imu, k.T_map_imu);
@@ -57,13 +58,14 @@ MapTrackResult MapTracker::Update(const FeatureCloud& features_imu,
 
 void MapTracker::Search(const FeatureCloud& features_imu, const Eigen::Isometry3d& T_odom_imu,
                         const std::optional<Eigen::Vector2d>& prior_xy, MapTrackResult* r) {
+  query_.Add(features_imu, T_odom_imu);
   // The first revolution is an attempt; then every search_every-th.
   if (since_attempt_ > 0 && since_attempt_ < config_.search_every) {
     ++since_attempt_;
     return;
   }
   since_attempt_ = 1;
-  r->attempt = relocalizer_.Relocalize(features_imu, T_odom_imu.rotation(), prior_xy);
+  r->attempt = relocalizer_.Relocalize(query_.Query(), T_odom_imu.rotation(), prior_xy);
   const std::optional<Eigen::Isometry3d> T_map_odom = confirmer_.Add(*r->attempt, T_odom_imu);
   if (!T_map_odom) return;
   T_map_odom_ = *T_map_odom;
@@ -114,6 +116,7 @@ void MapTracker::Track(const FeatureCloud& features_imu, const Eigen::Isometry3d
 void MapTracker::Reset() {
   T_map_odom_.reset();
   confirmer_ = RelocalizationConfirmer(relocalization_config_);
+  query_.Clear();
   since_attempt_ = 0;
   rejected_ = 0;
 }
@@ -121,6 +124,7 @@ void MapTracker::Reset() {
 void MapTracker::TransformOdometry(const Eigen::Isometry3d& T_new_old) {
   if (T_map_odom_) *T_map_odom_ = *T_map_odom_ * T_new_old.inverse();
   confirmer_.TransformOdometry(T_new_old);
+  query_.TransformOdometry(T_new_old);
 }
 
 }  // namespace galio

@@ -23,6 +23,7 @@
 #include "estimator/mapping/session_map.h"
 #include "estimator/mapping/voxel_map.h"
 #include "estimator/registration/scan_to_map.h"
+#include "estimator/relocalization/query_accumulator.h"
 #include "estimator/relocalization/relocalization_confirmer.h"
 #include "estimator/relocalization/relocalizer.h"
 
@@ -121,6 +122,7 @@ class MapTracker {
   RelocalizationConfig relocalization_config_;
   Relocalizer relocalizer_;
   RelocalizationConfirmer confirmer_;
+  QueryAccumulator query_;
   VoxelMap map_;
   ScanToMap registration_;
   std::optional<Eigen::Isometry3d> T_map_odom_;

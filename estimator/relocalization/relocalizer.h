@@ -51,6 +51,10 @@ struct RelocalizationConfig {
   double rival_margin = 0.1;  // another place matching within this share: ambiguous
   // Taken once this many found attempts in a row agree (relocalization_confirmer.h).
   int confirmations = 3;
+  // Revolutions a query holds (query_accumulator.h); 1: the newest alone. On the industrial
+  // route's look-alike street 5 found one of four missed starts within 3 s, and 10 took a
+  // wrong place on another (six attempts taken 40 m off): 1 until that is understood.
+  int query_revolutions = 1;
   double agree_m = 0.5, agree_deg = 1.0;  // on T_map_odom, between consecutive ones
   int min_matches = 200;                  // [-]
   double max_mean_cost = 0.3;             // robust cost per match [-]
@@ -95,6 +99,8 @@ struct RelocalizationConfig {
              "a second place matching within this share of the best one's makes it ambiguous");
     v.Int("confirmations", &confirmations, "", 1, 100,
           "found attempts in a row that must agree before the place is taken");
+    v.Int("query_revolutions", &query_revolutions, "", 1, 100,
+          "revolutions a relocalisation query holds, carried by the odometry into the newest");
     v.Double("agree_m", &agree_m, "m", 0.001, 100,
              "consecutive attempts agree on the odometry frame's position to this");
     v.Double("agree_deg", &agree_deg, "deg", 0.001, 180, "and on its rotation to this");
