@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds galio and its tests with AddressSanitizer and UndefinedBehaviorSanitizer (GCC, -O1,
-# line-table debug info, assertions on) into a separate folder, build-asan, and runs the tests there. Any
-# sanitizer finding fails the test that made it: ASan stops at the first error, UBSan is built
-# with -fno-sanitize-recover, and LeakSanitizer reports leaks at exit. The suppressions in
+# line-table debug info, assertions on) into a separate folder, build-asan, and runs the tests
+# there. Any sanitizer finding fails the test that made it: ASan stops at the first error,
+# UBSan is built with -fno-sanitize-recover, and LeakSanitizer reports leaks at exit. The suppressions in
 # ci/lsan.supp and ci/ubsan.supp cover only system libraries built without sanitizers, each
 # entry with the reason; galio's own code is never suppressed.
 # Usage: bash ci/sanitize.sh [CTEST ARGS...]. Without arguments it runs CI's share (below);
