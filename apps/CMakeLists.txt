@@ -1,7 +1,7 @@
 # The run pipeline (estimator, GPS pose graph, map and the files of a run), shared by the
 # commands that feed it from a dataset or the devices and by the closed loop (closed_loop/).
 set(GALIO_PIPELINE_SOURCES run_pipeline.cc status_table.cc map_ingest.cc gps_input.cc
-  session_map_recorder.cc map_localization.cc)
+  session_map_recorder.cc map_localization.cc run_pipeline_outputs.cc)
 list(TRANSFORM GALIO_PIPELINE_SOURCES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
 add_library(galio_pipeline ${GALIO_PIPELINE_SOURCES})
 target_include_directories(galio_pipeline PUBLIC ${PROJECT_SOURCE_DIR})

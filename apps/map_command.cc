@@ -35,12 +35,7 @@ void RunExport(const MapOptions& o) {
   }
   SessionMap map = ReadSessionMap(o.map_dir);
   // The dense map is kept in the map frame; the export is in its ENU.
-  for (MapPoint& p : map.dense.points) {
-    const Eigen::Vector3d q = map.georeference.T_enu_map * Eigen::Vector3d(p.x, p.y, p.z);
-    p.x = static_cast<float>(q.x());
-    p.y = static_cast<float>(q.y());
-    p.z = static_cast<float>(q.z());
-  }
+  TransformCloud(map.georeference.T_enu_map, &map.dense);
   if (ext == ".pcd") {
     WriteMapPcd(o.out, map.dense);
   } else {

@@ -53,12 +53,7 @@ MapExtensionReport MapLocalization::Extend(const SessionMapRecorder& recorder,
   const Eigen::Isometry3d T_map_enu = g.T_enu_map.inverse();
   Trajectory in_map = meta.final_poses;
   for (StampedPose& p : in_map) p.T_world_body = T_map_enu * p.T_world_body;
-  for (MapPoint& p : dense.points) {
-    const Eigen::Vector3d q = T_map_enu * Eigen::Vector3d(p.x, p.y, p.z);
-    p.x = static_cast<float>(q.x());
-    p.y = static_cast<float>(q.y());
-    p.z = static_cast<float>(q.z());
-  }
+  TransformCloud(T_map_enu, &dense);
   // The fixes stay in the map's ENU; their antenna_map comes from the poses in the map frame.
   SessionMapInput in{in_map};
   in.georeferenced = g.georeferenced;

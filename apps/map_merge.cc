@@ -14,6 +14,7 @@
 #include "common/units.h"
 #include "estimator/estimator_config.h"
 #include "estimator/mapping/map_extension.h"
+#include "estimator/relocalization/relocalization_confirmer.h"
 #include "estimator/relocalization/relocalizer.h"
 #include "maps/map_store.h"
 
@@ -48,12 +49,6 @@ struct Alignment {
   int tried = 0, found = 0, agreeing = 0;
 };
 
-bool Agree(const Eigen::Isometry3d& x, const Eigen::Isometry3d& y, const RelocalizationConfig& c) {
-  const Eigen::Isometry3d d = x.inverse() * y;
-  return d.translation().norm() <= c.agree_m &&
-         RadToDeg(Eigen::AngleAxisd(d.rotation()).angle()) <= c.agree_deg;
-}
-
 std::optional<Alignment> AlignByPlaces(const SessionMap& a, const SessionMap& b,
                                        const std::optional<Eigen::Isometry3d>& guess,
                                        const RelocalizationConfig& config, const MergeOptions& o) {
@@ -77,7 +72,7 @@ std::optional<Alignment> AlignByPlaces(const SessionMap& a, const SessionMap& b,
   for (size_t i = 0; i < found.size(); ++i) {
     std::vector<size_t> set;
     for (size_t j = 0; j < found.size(); ++j) {
-      if (Agree(found[i].second, found[j].second, config)) set.push_back(j);
+      if (FramesAgree(found[i].second, found[j].second, config)) set.push_back(j);
     }
     if (set.size() > best.size()) best = set;
   }
@@ -122,12 +117,7 @@ SessionMap Moved(const SessionMap& b, const Eigen::Isometry3d& T_A_B, const Sess
     f.antenna_enu = enu_a->ToEnu(lla.x(), lla.y(), lla.z());
     moved.fixes.push_back(f);
   }
-  for (MapPoint& p : moved.dense.points) {
-    const Eigen::Vector3d q = T_A_B * Eigen::Vector3d(p.x, p.y, p.z);
-    p.x = static_cast<float>(q.x());
-    p.y = static_cast<float>(q.y());
-    p.z = static_cast<float>(q.z());
-  }
+  TransformCloud(T_A_B, &moved.dense);
   return moved;
 }
 

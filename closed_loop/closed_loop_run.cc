@@ -15,7 +15,9 @@
 #include "closed_loop/drive_report.h"
 #include "closed_loop/epoch_fixes.h"
 #include "closed_loop/estimator_feed.h"
+#include "closed_loop/fault_reports.h"
 #include "closed_loop/localization_output.h"
+#include "closed_loop/map_steering.h"
 #include "closed_loop/recorded_form.h"
 #include "closed_loop/track_measures.h"
 #include "closed_loop/verdict.h"
@@ -70,25 +72,6 @@ DatasetInfo RecordedInfo(const World& world, const DriveRequest& r) {
       SimulationSummary()));
 }
 
-// The event kinds a device fault shows as when the estimator notices it; none for the faults
-// it is meant to ride through without a word (lost packets, a bias step).
-std::vector<std::string> ExpectedEvents(DeviceFaultKind kind) {
-  switch (kind) {
-    case DeviceFaultKind::kGpsOutage:
-    case DeviceFaultKind::kGpsNoFix:
-      return {"gps_outage"};
-    case DeviceFaultKind::kGpsJump:
-    case DeviceFaultKind::kGpsRamp:
-      return {"gps_wrong", "gps_rejected"};
-    case DeviceFaultKind::kLidarBlackout:
-      return {"lidar_gap"};
-    case DeviceFaultKind::kImuGap:
-      return {"imu_gap"};
-    default:
-      return {};
-  }
-}
-
 // The drive's final estimate against the truth (`galio evaluate`'s figures). (Not the online
 // one: it changes frame when the GPS aligns; what the controller got is measured in the route
 // frame instead, localization_*.)
@@ -112,30 +95,6 @@ void EstimateErrors(const Trajectory& truth, const Trajectory& estimate, DriveSu
   } catch (const std::runtime_error&) {
     // Too little overlap to measure: left NaN.
   }
-}
-
-std::vector<FaultReport> ReportFaults(const std::vector<DeviceFault>& faults,
-                                      const std::vector<RunEvent>& events) {
-  std::vector<FaultReport> out;
-  for (const DeviceFault& f : faults) {
-    FaultReport r;
-    r.fault = f;
-    const std::vector<std::string> kinds = ExpectedEvents(f.kind);
-    r.expects_event = !kinds.empty();
-    for (const RunEvent& e : events) {
-      if (std::find(kinds.begin(), kinds.end(), e.kind) == kinds.end()) continue;
-      // Overlapping the fault, or reported up to 10 s after it.
-      if (e.t_s + e.duration_s < f.t0_s || e.t_s > f.t0_s + f.duration_s + 10.0) continue;
-      r.detected = true;
-      r.reported_t = e.t_s;
-      r.kind = e.kind;
-      r.action = e.action;
-      r.detail = e.detail;
-      break;
-    }
-    out.push_back(r);
-  }
-  return out;
 }
 
 PipelineOptions DrivePipelineOptions(const DriveRequest& r, const DatasetInfo& info) {
@@ -216,10 +175,7 @@ class ClosedLoop {
   // measures only) where it lies in the world.
   std::optional<double> anchor_t_;
   std::optional<Eigen::Isometry3d> odometry_anchor_, T_world_route_;
-  // A drive in a saved map: the route's anchor in the map (fixed at the first find), the last
-  // map pose and the odometry's then.
-  std::optional<Eigen::Isometry3d> anchor_in_map_, last_in_map_;
-  Eigen::Isometry3d last_odometry_ = Eigen::Isometry3d::Identity();
+  MapSteering map_steering_;  // a drive in a saved map
   double next_measure_t_ = 0;
   int measures_ = 0, logged_ = 0;
   std::optional<double> safe_stop_t_;
@@ -338,23 +294,11 @@ void ClosedLoop::Publish(const ScanEstimate& e) {
   }
   Eigen::Isometry3d T_out = e.state.T_world_imu, T_anchor = *odometry_anchor_;
   if (r_.map && loop_.pose != SteeringPose::kOdometry) {
-    // In a saved map: the odometry until the car is found, then the map's pose. The route's
-    // anchor is put in the map once, through the odometry at the find (so the pose is
-    // continuous there); later corrections of the odometry by the map then reach the car.
-    if (pipeline_.last_pose()) {
-      if (!anchor_in_map_) {
-        anchor_in_map_ = *pipeline_.last_pose() * e.state.T_world_imu.inverse() * *odometry_anchor_;
-      }
-      T_out = *pipeline_.last_pose();
-      T_anchor = *anchor_in_map_;
-    } else if (anchor_in_map_) {  // lost again: dead-reckon from the last map pose
-      T_out = *last_in_map_ * last_odometry_.inverse() * e.state.T_world_imu;
-      T_anchor = *anchor_in_map_;
-    }
-    if (pipeline_.last_pose()) {
-      last_in_map_ = pipeline_.last_pose();
-      last_odometry_ = e.state.T_world_imu;
-    }
+    if (e.frame_change) map_steering_.TransformOdometry(*e.frame_change);
+    const MapSteering::Pose p =
+        map_steering_.Update(e.state.T_world_imu, pipeline_.last_pose(), *odometry_anchor_);
+    T_out = p.T_out;
+    T_anchor = p.T_anchor;
   } else if (loop_.pose != SteeringPose::kOdometry && pipeline_.last_pose()) {
     T_out = *pipeline_.last_pose();
     if (const std::optional<Eigen::Isometry3d> a = pipeline_.graph().PoseAt(*anchor_t_)) {

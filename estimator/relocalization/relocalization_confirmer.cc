@@ -4,10 +4,11 @@
 
 namespace galio {
 
-bool RelocalizationConfirmer::Agrees(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
+bool FramesAgree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                 const RelocalizationConfig& config) {
   const Eigen::Isometry3d d = a.inverse() * b;
-  return d.translation().norm() <= config_.agree_m &&
-         RadToDeg(Eigen::AngleAxisd(d.rotation()).angle()) <= config_.agree_deg;
+  return d.translation().norm() <= config.agree_m &&
+         RadToDeg(Eigen::AngleAxisd(d.rotation()).angle()) <= config.agree_deg;
 }
 
 std::optional<Eigen::Isometry3d> RelocalizationConfirmer::Add(const RelocalizationResult& r,
@@ -19,11 +20,11 @@ std::optional<Eigen::Isometry3d> RelocalizationConfirmer::Add(const Relocalizati
   }
   const Eigen::Isometry3d T_map_odom = r.T_map_imu * T_odom_imu.inverse();
   if (confirmed_) {
-    if (!Agrees(run_.back(), T_map_odom)) return std::nullopt;
+    if (!FramesAgree(run_.back(), T_map_odom, config_)) return std::nullopt;
     run_.back() = T_map_odom;
     return T_map_odom;
   }
-  if (!run_.empty() && !Agrees(run_.back(), T_map_odom)) run_.clear();
+  if (!run_.empty() && !FramesAgree(run_.back(), T_map_odom, config_)) run_.clear();
   run_.push_back(T_map_odom);
   if (static_cast<int>(run_.size()) < config_.confirmations) return std::nullopt;
   confirmed_ = true;

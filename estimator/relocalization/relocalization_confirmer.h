@@ -22,6 +22,11 @@
 
 namespace galio {
 
+// Two estimates of where the odometry frame sits in the map agree: within agree_m and
+// agree_deg of each other.
+bool FramesAgree(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b,
+                 const RelocalizationConfig& config);
+
 class RelocalizationConfirmer {
  public:
   explicit RelocalizationConfirmer(const RelocalizationConfig& config) : config_(config) {}
@@ -37,8 +42,6 @@ class RelocalizationConfirmer {
   }
 
  private:
-  bool Agrees(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
-
   RelocalizationConfig config_;
   std::vector<Eigen::Isometry3d> run_;  // T_map_odom of the found attempts in a row
   bool confirmed_ = false;
