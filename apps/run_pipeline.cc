@@ -400,8 +400,9 @@ PipelineSummary RunPipeline::Finish() {
 void RunPipeline::AddToMap(const LidarScan& scan, const ScanEstimate& e) {
   AddToMap(scan, e.t, e.state.T_world_imu);
   if (!session_map_) return;  // a run in a saved map
-  session_map_->AddRevolution(e.t, e.state.T_world_imu, estimator_.last_map_features(),
-                              e.status == EstimatorStatus::kTracking);
+  session_map_->AddRevolution(
+      e.t, e.state.T_world_imu, estimator_.last_map_features(),
+      e.status == EstimatorStatus::kTracking || e.status == EstimatorStatus::kDegenerate);
 }
 
 }  // namespace galio

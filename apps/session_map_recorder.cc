@@ -77,10 +77,13 @@ SessionMapRecorder::SessionMapRecorder(const LoopClosureConfig& keyframes,
     : config_(keyframes), sigmas_(odometry_sigmas) {}
 
 void SessionMapRecorder::AddRevolution(double t, const Eigen::Isometry3d& T_odom_imu,
-                                       const FeatureCloud& features, bool tracking) {
+                                       const FeatureCloud& features, bool accepted) {
   if (last_position_) path_m_ += (T_odom_imu.translation() - *last_position_).norm();
   last_position_ = T_odom_imu.translation();
-  if (!tracking || path_m_ - last_keyframe_path_m_ < config_.keyframe_spacing_m) return;
+  // Degenerate revolutions are keyframes too, unlike the loop closer's: where the LiDAR sees
+  // little (half the harbor's quay) they are all the map has for a later session to find
+  // itself in and track against; their poses are the GPS-aided graph's.
+  if (!accepted || path_m_ - last_keyframe_path_m_ < config_.keyframe_spacing_m) return;
   last_keyframe_path_m_ = path_m_;
   FeatureCloud kept;
   kept.edges = features.edges;

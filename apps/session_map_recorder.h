@@ -1,6 +1,6 @@
 // Collects, while a run goes, what its saved map (RUN/map/, maps/map_store.h) keeps of each
-// keyframe, and builds that map at the end from the run's final poses. A keyframe is a
-// tracking revolution every spacing_m of travel: its de-skewed map features in the IMU frame,
+// keyframe, and builds that map at the end from the run's final poses. A keyframe is an
+// accepted revolution every spacing_m of travel: its de-skewed map features in the IMU frame,
 // thinned evenly as the loop closer keeps them, and its odometry pose (for the pose graph's
 // odometry edges, which the final poses, pulled by the fixes, are not a measurement of).
 #pragma once
@@ -35,7 +35,7 @@ class SessionMapRecorder {
   SessionMapRecorder(const LoopClosureConfig& keyframes, const GpsFusionConfig& odometry_sigmas);
 
   void AddRevolution(double t, const Eigen::Isometry3d& T_odom_imu, const FeatureCloud& features,
-                     bool tracking);
+                     bool accepted);
   // The odometry frame changed (x_new = T x_old).
   void TransformOdometry(const Eigen::Isometry3d& T);
 

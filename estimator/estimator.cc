@@ -254,7 +254,11 @@ NavState Estimator::FollowLidar(Revolution* r) {
     // An IMU gap since the last revolution longer than the bootstrap bridges (moving_start.h).
     const bool imu_gap =
         !ImuCovers(t, std::max(config_.gaps.bootstrap_bridge_max_s, config_.imu.gap_s));
-    const bool done = moving_start_.Add(next, r->map_set, imu_gap);
+    std::vector<Eigen::Vector3d> open;
+    if (r->reg.success && r->reg.degeneracy.degenerate) {
+      open = r->reg.degeneracy.degenerate_translation;
+    }
+    const bool done = moving_start_.Add(next, r->map_set, imu_gap, std::move(open));
     if (imu_gap) gaps_.InBootstrap(state_.t, t, moving_start_.restarted());
     if (done) {
       gaps_.BootstrapEnded(t);

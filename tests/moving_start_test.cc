@@ -1,7 +1,8 @@
 // A moving start's bootstrap on exact data: LiDAR poses of a car that accelerates and turns,
 // seen in a frame tilted by the attitude a moving IMU's mean specific force gives, and the
 // IMU's exact readings. Finish() must level the frame, hand the IMU a velocity in the levelled
-// frame, and restart its gravity window after an IMU gap rather than integrate across it.
+// frame, restart its gravity window after an IMU gap rather than integrate across it, and
+// keep a direction the LiDAR could not observe out of gravity.
 #include "estimator/initialization/moving_start.h"
 
 #include <gtest/gtest.h>
@@ -155,6 +156,44 @@ TEST(MovingStart, AGapOutsideItsGravityWindowRestartsNothing) {
   WithGap(last_but_one + 0.02, last_but_one + 0.08, true, &revolutions, &restarts);
   EXPECT_EQ(restarts, 0);
   EXPECT_EQ(revolutions, kRevolutions);
+}
+
+// A car pulling away at 1.5 m/s^2 from rest at t = 0, straight along x, where the LiDAR sees
+// only the ground (the open harbor's quay): its registrations leave the track open, so the
+// positions it reports stand still along it.
+TEST(MovingStart, AlongATrackTheLidarCannotSeeGravityStaysLevel) {
+  Se3Spline s(0.0, kKnotDt);
+  for (int k = 0; k * kKnotDt <= 4.0; ++k) {
+    const double t = k * kKnotDt;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.translation() << 0.75 * t * t, 0, 0;
+    s.Push(T);
+  }
+  const Eigen::Vector3d track = Tilt().linear() * Eigen::Vector3d::UnitX();
+  auto seen = [&](double t) {
+    NavState n = Revolution(s, t);
+    n.T_world_imu.translation() -= n.T_world_imu.translation().dot(track) * track;
+    return n;
+  };
+  auto bootstrap = [&](bool told) {
+    MovingStart start;
+    start.Start(kRevolutions, seen(kStart), FeatureCloud());
+    int added = 0;
+    std::vector<Eigen::Vector3d> open;
+    if (told) open = {track};
+    while (!start.Add(seen(kStart + 0.1 * ++added), FeatureCloud(), false, open)) {
+    }
+    return start.Finish(Readings(s, 0.5, 2.5), ImuNoiseConfig());
+  };
+  // Not told, the forward specific force is taken for a tilt: atan(1.5 / 9.81) = 8.7 deg.
+  EXPECT_GT(TiltLeftDeg(bootstrap(false), s), 8.0);
+  const MovingStart::Levelled l = bootstrap(true);
+  EXPECT_LT(TiltLeftDeg(l, s), 0.01);
+  // Along the track the velocity is the window's first (the LiDAR's: 0) plus what the IMU
+  // integrated from the revolution ending at 1.1 s to the one at 1.9 s: 1.2 m/s.
+  const Eigen::Vector3d x_levelled = l.T_fix.linear() * track;
+  EXPECT_NEAR(l.state.v_world.dot(x_levelled), 1.5 * 0.8, 1e-3);
+  EXPECT_NEAR(l.state.v_world.z(), 0, 1e-3);
 }
 
 }  // namespace

@@ -109,15 +109,11 @@ RelocalizationResult Relocalizer::Relocalize(const FeatureCloud& features_imu,
   for (const Verified& v : verified) {
     result.places.push_back({v.T_map_imu, v.mean_cost, v.match_fraction});
   }
-  const Verified& best = verified.front();
-  for (size_t i = 1; i < verified.size(); ++i) {
-    if ((verified[i].T_map_imu.translation() - best.T_map_imu.translation()).norm() >
-            config_.ambiguity_m &&
-        verified[i].match_fraction >= best.match_fraction - config_.rival_margin) {
-      result.outcome = RelocalizationOutcome::kAmbiguous;
-      return result;
-    }
+  if (HasRival(verified, prior_xy)) {
+    result.outcome = RelocalizationOutcome::kAmbiguous;
+    return result;
   }
+  const Verified& best = verified.front();
   result.outcome = RelocalizationOutcome::kFound;
   result.T_map_imu = best.T_map_imu;
   result.keyframe = best.keyframe;
@@ -127,18 +123,56 @@ RelocalizationResult Relocalizer::Relocalize(const FeatureCloud& features_imu,
   return result;
 }
 
+bool Relocalizer::HasRival(const std::vector<Verified>& verified,
+                           const std::optional<Eigen::Vector2d>& prior_xy) const {
+  const Verified& best = verified.front();
+  auto from_prior = [&](const Verified& v) {
+    return (v.T_map_imu.translation().head<2>() - *prior_xy).norm();
+  };
+  for (size_t i = 1; i < verified.size(); ++i) {
+    if (prior_xy && from_prior(verified[i]) - from_prior(best) > config_.prior_rival_margin_m) {
+      continue;
+    }
+    if ((verified[i].T_map_imu.translation() - best.T_map_imu.translation()).norm() >
+            config_.ambiguity_m &&
+        verified[i].match_fraction >= best.match_fraction - config_.rival_margin) {
+      return true;
+    }
+  }
+  return false;
+}
+
+std::vector<int> Relocalizer::SubmapKeyframes(int keyframe) const {
+  const Eigen::Vector3d centre = keyframes_[keyframe].T_map_imu.translation();
+  std::vector<std::pair<double, int>> near;
+  for (size_t k = 0; k < keyframes_.size(); ++k) {
+    const double d = (keyframes_[k].T_map_imu.translation() - centre).norm();
+    if (d <= config_.submap_radius_m) near.push_back({d, static_cast<int>(k)});
+  }
+  std::sort(near.begin(), near.end());
+  std::vector<int> taken;
+  const size_t most = 2 * static_cast<size_t>(config_.submap_keyframes) + 1;
+  for (const auto& [d, k] : near) {
+    if (taken.size() == most) break;
+    const Eigen::Vector3d p = keyframes_[k].T_map_imu.translation();
+    bool crowded = false;
+    for (int t : taken) {
+      crowded =
+          crowded || (keyframes_[t].T_map_imu.translation() - p).norm() < config_.submap_spacing_m;
+    }
+    if (!crowded) taken.push_back(k);
+  }
+  return taken;
+}
+
 std::optional<Relocalizer::Verified> Relocalizer::TryCandidate(int keyframe, int shift,
                                                                double descriptor_distance,
                                                                const FeatureCloud& query,
                                                                const Eigen::Matrix3d& R_level_imu,
                                                                double min_match_fraction) const {
   const MapKeyframe& kc = keyframes_[keyframe];
-  // The submap: the candidate and its neighbours of the same session, at their map poses.
   VoxelMap submap(config_.submap);
-  const int n = static_cast<int>(keyframes_.size());
-  for (int k = std::max(0, keyframe - config_.submap_keyframes);
-       k <= std::min(n - 1, keyframe + config_.submap_keyframes); ++k) {
-    if (keyframes_[k].session != kc.session) continue;
+  for (int k : SubmapKeyframes(keyframe)) {
     submap.InsertScan(keyframes_[k].features_imu, keyframes_[k].T_map_imu);
   }
   // Column j of the query is column j + shift of the keyframe: the query's heading is the

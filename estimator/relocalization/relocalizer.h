@@ -36,8 +36,15 @@ struct RelocalizationConfig {
   int candidates = 6;                     // places registered per attempt at most [-]
   double max_descriptor_distance = 0.45;  // farther descriptors are not candidates [-]
   double prior_radius_m = 30;             // with a position prior: keyframes within this [m]
-  int submap_keyframes = 8;               // keyframes either side of the candidate [-]
-  int max_query_surfaces = 1500;          // the revolution's features thinned to this [-]
+  // The candidate's submap: the keyframes within submap_radius_m of it, of any session and
+  // any pass (at the start of a closed route, its end), nearest first, none within
+  // submap_spacing_m of one taken, at most 2 submap_keyframes + 1. By index, as loop closure
+  // takes them, the map's first keyframe had half a submap, and on the harbor a look-alike
+  // stack 10 m on matched 0.72 against its 0.65: taken 10 m wrong.
+  int submap_keyframes = 8;       // [-]
+  double submap_radius_m = 20.0;  // [m]
+  double submap_spacing_m = 1.0;  // [m]
+  int max_query_surfaces = 1500;  // the revolution's features thinned to this [-]
   int max_query_ground = 600;
   double min_sigma_m = 0.05;  // verification, as loop closure's [m]
   // The place that explains the most of the revolution wins: at the right place 0.8-0.95 of
@@ -61,6 +68,10 @@ struct RelocalizationConfig {
   double max_correction_m = 6.0;          // the guess is a keyframe up to a lane away [m]
   double max_correction_deg = 10.0;       // and a sector of the descriptor off [deg]
   double ambiguity_m = 2.0;               // two verified places farther apart: ambiguous [m]
+  // With a position prior, a rival this much farther from it than the best place is no rival:
+  // the prior's error (a fix's few metres and the map's georeference) is well inside, the
+  // harbor's look-alike container stacks 10-16 m along the quay well outside.
+  double prior_rival_margin_m = 8.0;
   ScanToMapConfig coarse_registration = LoopClosureConfig::CoarseRegistration();
   ScanToMapConfig registration = LoopClosureConfig::FineRegistration();
   VoxelMapConfig submap = LoopClosureConfig::Submap();
@@ -74,7 +85,11 @@ struct RelocalizationConfig {
     v.Double("prior_radius_m", &prior_radius_m, "m", 1, 1e5,
              "with a position prior (GPS), keyframes within this distance of it");
     v.Int("submap_keyframes", &submap_keyframes, "", 0, 1000,
-          "keyframes either side of a candidate in its submap");
+          "a candidate's submap holds at most twice this plus one keyframes");
+    v.Double("submap_radius_m", &submap_radius_m, "m", 0.1, 1000,
+             "keyframes within this distance of a candidate make its submap");
+    v.Double("submap_spacing_m", &submap_spacing_m, "m", 0, 100,
+             "a keyframe this close to one already in the submap is left out");
     v.Int("max_query_surfaces", &max_query_surfaces, "", 10, 1000000,
           "surface points of the revolution registered");
     v.Int("max_query_ground", &max_query_ground, "", 0, 1000000,
@@ -95,6 +110,8 @@ struct RelocalizationConfig {
              "and turned it at most this much");
     v.Double("ambiguity_m", &ambiguity_m, "m", 0.01, 1000,
              "two verified places farther apart than this make the answer ambiguous");
+    v.Double("prior_rival_margin_m", &prior_rival_margin_m, "m", 0, 1e5,
+             "with a position prior, a rival this much farther from it than the best is none");
     v.Double("rival_margin", &rival_margin, "", 0, 1,
              "a second place matching within this share of the best one's makes it ambiguous");
     v.Int("confirmations", &confirmations, "", 1, 100,
@@ -154,6 +171,11 @@ class Relocalizer {
     int keyframe;
     double descriptor_distance;
   };
+  // Another verified place (sorted best first) far from the best explains nearly as much.
+  bool HasRival(const std::vector<Verified>& verified,
+                const std::optional<Eigen::Vector2d>& prior_xy) const;
+  // The keyframes of a candidate's submap (RelocalizationConfig::submap_radius_m).
+  std::vector<int> SubmapKeyframes(int keyframe) const;
   std::optional<Verified> TryCandidate(int keyframe, int shift, double descriptor_distance,
                                        const FeatureCloud& query,
                                        const Eigen::Matrix3d& R_level_imu,
