@@ -48,6 +48,9 @@ struct ExtrinsicError {
 struct ClosedLoopConfig {
   SteeringPose pose = SteeringPose::kOnline;
   bool use_gps = true;  // false: the LiDAR-inertial odometry alone (`galio estimate --no-gps`)
+  // In a saved map (`--map`), the route is laid onto the path the map's sessions drove and the
+  // car steers on its offset from it (taught_route.h); false: on the start found in the map.
+  bool teach_and_repeat = true;
   // A revolution's estimate is published this long after its last firing: the time the
   // estimator takes on a vehicle computer (p99 about 25 ms here, docs/benchmarks.md), plus
   // the wait for the fixes and IMU samples it uses (the GNSS velocity within 50 ms after it).
@@ -78,6 +81,8 @@ struct ClosedLoopConfig {
             {"truth", SteeringPose::kTruth}},
            "what the controller steers on: galio's output, its odometry alone, or the truth");
     v.Bool("use_gps", &use_gps, "fuse the GPS (false: the LiDAR-inertial odometry alone)");
+    v.Bool("teach_and_repeat", &teach_and_repeat,
+           "in a saved map, steer on the offset from the path the map's sessions drove");
     v.Double("processing_s", &processing_s, "s", 0.07, 1.0,
              "a revolution's estimate is published this long after its last firing");
     v.Double("latency_s", &latency_s, "s", 0.015, 1.0,

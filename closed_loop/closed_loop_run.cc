@@ -176,6 +176,7 @@ class ClosedLoop {
   std::optional<double> anchor_t_;
   std::optional<Eigen::Isometry3d> odometry_anchor_, T_world_route_;
   MapSteering map_steering_;  // a drive in a saved map
+  bool taught_given_ = false;
   double next_measure_t_ = 0;
   int measures_ = 0, logged_ = 0;
   std::optional<double> safe_stop_t_;
@@ -295,8 +296,19 @@ void ClosedLoop::Publish(const ScanEstimate& e) {
   Eigen::Isometry3d T_out = e.state.T_world_imu, T_anchor = *odometry_anchor_;
   if (r_.map && loop_.pose != SteeringPose::kOdometry) {
     if (e.frame_change) map_steering_.TransformOdometry(*e.frame_change);
+    const bool first_find = !taught_given_ && pipeline_.last_pose() && loop_.teach_and_repeat;
+    if (first_find) {
+      const PathFollower& follower = session_.vehicle().follower();
+      map_steering_.SetTaughtRoute(TaughtRouteOnMap(follower.path(), track_.path_length_m(),
+                                                    *T_world_route_,
+                                                    follower.geometry().rear_axle_body, *r_.map));
+      taught_given_ = true;
+    }
     const MapSteering::Pose p =
         map_steering_.Update(e.state.T_world_imu, pipeline_.last_pose(), *odometry_anchor_);
+    if (first_find && !r_.quiet) {
+      std::fprintf(stderr, "\ndrive: %s\n", map_steering_.TaughtSummary().c_str());
+    }
     T_out = p.T_out;
     T_anchor = p.T_anchor;
   } else if (loop_.pose != SteeringPose::kOdometry && pipeline_.last_pose()) {

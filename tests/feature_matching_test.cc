@@ -259,6 +259,41 @@ TEST(Degeneracy, FindsTheDirectionsPlanesLeaveFree) {
   for (const auto& d : floor.degenerate_translation) EXPECT_LT(std::abs(d.z()), 1e-9);
 }
 
+TEST(Degeneracy, ACorrectionOnAFlatFloorKeepsOnlyHeightAndTilt) {
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(-20, 20);
+  std::vector<Eigen::Vector3d> points, normals;
+  for (int i = 0; i < 200; ++i) {
+    points.emplace_back(u(rng), u(rng), -1.8);
+    normals.emplace_back(0, 0, 1);
+  }
+  const DegeneracyReport floor =
+      AnalyzeDegeneracy(PlaneInformation(points, normals), DegeneracyConfig());
+  ASSERT_TRUE(floor.degenerate);
+  Eigen::Isometry3d predicted = Eigen::Isometry3d::Identity();
+  predicted.linear() = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  predicted.translation() = Eigen::Vector3d(10, -4, 1.8);
+  // The registration moved the pose 0.3 m across, 0.2 m along, 5 cm up, turned it 2 deg
+  // about z and tilted it 0.5 deg about the body's x.
+  Eigen::Isometry3d step = Eigen::Isometry3d::Identity();
+  step.linear() = (Eigen::AngleAxisd(DegToRad(2.0), Eigen::Vector3d::UnitZ()) *
+                   Eigen::AngleAxisd(DegToRad(0.5), Eigen::Vector3d::UnitX()))
+                      .toRotationMatrix();
+  Eigen::Isometry3d registered = predicted * step;
+  registered.translation() = predicted.translation() + Eigen::Vector3d(0.3, 0.2, 0.05);
+  const Eigen::Isometry3d kept = NonDegenerateCorrection(predicted, registered, floor);
+  // The floor fixes the height and the tilt; position along it and heading stay predicted.
+  EXPECT_NEAR((kept.translation() - predicted.translation()).head<2>().norm(), 0, 1e-9);
+  EXPECT_NEAR(kept.translation().z(), registered.translation().z(), 1e-9);
+  const Eigen::AngleAxisd turn(predicted.linear().transpose() * kept.linear());
+  const Eigen::Vector3d rotvec = turn.angle() * turn.axis();
+  EXPECT_NEAR(rotvec.z(), 0, 1e-9);
+  EXPECT_NEAR(rotvec.x(), DegToRad(0.5), DegToRad(0.02));
+  // A report that finds nothing degenerate keeps the registration as it is.
+  EXPECT_TRUE(
+      NonDegenerateCorrection(predicted, registered, DegeneracyReport()).isApprox(registered));
+}
+
 TEST(FeatureResiduals, AnOutsideCeresProblemAgreesWithTheBuiltInSolver) {
   // Matches of a box-like scene seen from the true pose; both solvers start 5 cm / 0.5 deg off.
   std::mt19937_64 rng(6);

@@ -436,6 +436,10 @@ TEST_F(RelocalizationBlock, TheClosedLoopSteersOnThePoseInTheMap) {
       (*dir_ / "run_a" / "map").string() + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("map_found"), std::string::npos) << r.output;
+  // Teach and repeat: this map's heading at the start is right, so the fit gains too little
+  // to be taken (taught_route.h) and the car steers on the start found.
+  EXPECT_NE(r.output.find("the route not laid onto the map's keyframe path"), std::string::npos)
+      << r.output;
   double mean = -1, max = -1;
   const size_t at = r.output.find("localisation the controller got");
   ASSERT_NE(at, std::string::npos) << r.output;

@@ -76,4 +76,23 @@ Eigen::Matrix<double, 6, 6> NonDegenerateProjection(const DegeneracyReport& repo
   return P;
 }
 
+Eigen::Isometry3d NonDegenerateCorrection(const Eigen::Isometry3d& predicted,
+                                          const Eigen::Isometry3d& registered,
+                                          const DegeneracyReport& report) {
+  if (!report.degenerate) return registered;
+  Eigen::Matrix<double, 6, 1> delta;
+  delta.head<3>() = registered.translation() - predicted.translation();
+  const Eigen::AngleAxisd dtheta(predicted.linear().transpose() * registered.linear());
+  delta.tail<3>() = dtheta.angle() * dtheta.axis();
+  delta = NonDegenerateProjection(report) * delta;
+  Eigen::Isometry3d T = predicted;
+  T.translation() += delta.head<3>();
+  const double angle = delta.tail<3>().norm();
+  if (angle > 0) {
+    T.linear() =
+        predicted.linear() * Eigen::AngleAxisd(angle, delta.tail<3>() / angle).toRotationMatrix();
+  }
+  return T;
+}
+
 }  // namespace galio

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <vector>
 
 namespace galio {
@@ -53,5 +54,13 @@ DegeneracyReport AnalyzeDegeneracy(const Eigen::Matrix<double, 6, 6>& informatio
 // The projection in that tangent that removes the report's degenerate translation and rotation
 // directions (I - sum u u^T): P^T H P is the information without them (Zhang et al.'s remedy).
 Eigen::Matrix<double, 6, 6> NonDegenerateProjection(const DegeneracyReport& report);
+
+// A registration's correction of a predicted pose kept in the directions the report says the
+// features fix: the tangent step from `predicted` to `registered` ([dp (world), dtheta (body)],
+// the PoseManifold's) projected by NonDegenerateProjection, then applied to `predicted`.
+// `registered` itself when nothing is degenerate.
+Eigen::Isometry3d NonDegenerateCorrection(const Eigen::Isometry3d& predicted,
+                                          const Eigen::Isometry3d& registered,
+                                          const DegeneracyReport& report);
 
 }  // namespace galio

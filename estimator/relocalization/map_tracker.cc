@@ -101,8 +101,15 @@ void MapTracker::Track(const FeatureCloud& features_imu, const Eigen::Isometry3d
       Eigen::AngleAxisd(d.rotation()).angle() <= DegToRad(config_.max_correction_deg);
   if (accepted) {
     rejected_ = 0;
-    T_map_odom_ = reg.T_world_imu * T_odom_imu.inverse();
-    r->T_map_imu = reg.T_world_imu;
+    // On an open quay that sees the ground alone, position along the ground and heading stay
+    // the odometry's instead of following the registration along directions it cannot see
+    // (the prior holds them only to 0.1 m a revolution).
+    const Eigen::Isometry3d T_map_imu =
+        config_.project_degenerate
+            ? NonDegenerateCorrection(predicted, reg.T_world_imu, reg.degeneracy)
+            : reg.T_world_imu;
+    T_map_odom_ = T_map_imu * T_odom_imu.inverse();
+    r->T_map_imu = T_map_imu;
     r->registered = true;
     return;
   }

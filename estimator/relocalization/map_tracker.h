@@ -7,9 +7,11 @@
 // revolution's features are registered against one voxel map of all the map's keyframes, from
 // the pose the odometry predicts (T_map_odom T_odom_imu) and with that prediction as a prior,
 // so a direction the features leave open (a long featureless wall) stays where the odometry
-// put it. An accepted registration is the revolution's pose in the map and moves T_map_odom;
-// a rejected one leaves the prediction. After lost_after rejections in a row, or when the
-// odometry was re-anchored (Reset()), the tracker searches again.
+// put it; an accepted registration's correction in such a direction is dropped (degeneracy.h),
+// so the ground's noise does not walk the pose there either. An accepted registration is the
+// revolution's pose in the map and moves T_map_odom; a rejected one leaves the prediction. After
+// lost_after rejections in a row, or when the odometry was re-anchored (Reset()), the tracker
+// searches again.
 //
 //   MapTracker tracker(map.keyframes, config.map_tracking, config.relocalization);
 //   MapTrackResult r = tracker.Update(features_imu, T_odom_imu, gps_xy_in_map);
@@ -47,6 +49,9 @@ struct MapTrackingConfig {
   double max_correction_m = 0.5;    // [m]
   double max_correction_deg = 2.0;  // [deg]
   int lost_after = 20;              // rejected registrations in a row: search again [-]
+  // An accepted registration moves the prediction only in the directions its features fix
+  // (registration.degeneracy); the others stay the odometry's.
+  bool project_degenerate = true;
   ScanToMapConfig registration;
   VoxelMapConfig map;  // all keyframes at their map poses
 
@@ -72,6 +77,8 @@ struct MapTrackingConfig {
              "and turned it at most this much");
     v.Int("lost_after", &lost_after, "", 1, 100000,
           "rejected map registrations in a row after which the vehicle is searched again");
+    v.Bool("project_degenerate", &project_degenerate,
+           "a map registration corrects the prediction only in the directions it fixes");
     v.Group("registration", &registration);
     v.Group("map", &map);
   }
