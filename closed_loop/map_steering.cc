@@ -56,7 +56,7 @@ std::string MapSteering::TaughtSummary() const {
                            "the start found in the map)"
                          : "the route not laid onto the map's keyframe path (%.2f m RMS, %.2f m "
                            "from the start found in the map): steering on that start",
-                taught_rms_m(), taught_rms_found_m());
+                taught_ ? taught_->rms_m() : 0.0, taught_ ? taught_->rms_found_m() : 0.0);
   return line;
 }
 

@@ -43,11 +43,9 @@ class MapSteering {
               const Eigen::Isometry3d& T_odom_anchor);
   // Before the find: the route and the map's path to lay it onto.
   void SetTaughtRoute(TaughtRoute taught) { taught_ = std::move(taught); }
-  // The fit was accepted at the find (and its RMS [m]).
+  // The fit was accepted at the find.
   bool taught() const { return taught_ && taught_->fitted(); }
-  double taught_rms_m() const { return taught_ ? taught_->rms_m() : 0.0; }
-  double taught_rms_found_m() const { return taught_ ? taught_->rms_found_m() : 0.0; }
-  // One line on the fit, for the drive's log.
+  // One line on the fit (its RMS, and that of the start found), for the drive's log.
   std::string TaughtSummary() const;
   // The odometry frame changed (re-levelled: x_new = T_new_old x_old).
   void TransformOdometry(const Eigen::Isometry3d& T_new_old) {

@@ -6,10 +6,11 @@
 #include <stdexcept>
 #include <utility>
 
+#include "closed_loop/localization_output.h"
+#include "estimator/gnss/yaw_alignment.h"
+
 namespace galio {
 namespace {
-
-double Yaw(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 
 Eigen::Matrix2d Rot2(double yaw) { return Eigen::Rotation2Dd(yaw).toRotationMatrix(); }
 
@@ -54,7 +55,7 @@ std::optional<Eigen::Isometry3d> TaughtRoute::Fit(const Eigen::Isometry3d& T_map
   taught_route_.clear();
   if (route_.size() < 2 || taught_map_.empty()) return std::nullopt;
   // p_route = R p_map + t, starting from the start found in the map.
-  const double yaw0 = Yaw(T_map_route.rotation());
+  const double yaw0 = YawOf(T_map_route);
   Eigen::Matrix2d R = Rot2(-yaw0);
   Eigen::Vector2d t = -R * T_map_route.translation().head<2>();
   std::vector<Eigen::Vector2d> nearest(taught_map_.size());
@@ -64,7 +65,9 @@ std::optional<Eigen::Isometry3d> TaughtRoute::Fit(const Eigen::Isometry3d& T_map
   for (int it = 0; it <= config_.iterations; ++it) {
     n_matched = 0;
     sum2 = 0;
-    Eigen::Vector2d mean_p = Eigen::Vector2d::Zero(), mean_q = Eigen::Vector2d::Zero();
+    // Each matched taught point and its route point: the 2D rigid motion that best turns the
+    // one set onto the other is the GNSS yaw alignment's (Kabsch on the horizontal).
+    std::vector<AlignmentPair> pairs;
     for (size_t i = 0; i < taught_map_.size(); ++i) {
       if (!fixed_[i]) continue;
       const auto [q, d] = NearestOnRoute(R * taught_map_[i] + t);
@@ -73,21 +76,14 @@ std::optional<Eigen::Isometry3d> TaughtRoute::Fit(const Eigen::Isometry3d& T_map
       if (!matched[i]) continue;
       ++n_matched;
       sum2 += d * d;
-      mean_p += taught_map_[i];
-      mean_q += q;
+      pairs.push_back({{taught_map_[i].x(), taught_map_[i].y(), 0}, {q.x(), q.y(), 0}, 1.0});
     }
     if (it == 0) rms_found_m_ = n_matched > 0 ? std::sqrt(sum2 / n_matched) : 0;
     if (n_matched < 3 || it == config_.iterations) break;
-    mean_p /= n_matched;
-    mean_q /= n_matched;
-    Eigen::Matrix2d H = Eigen::Matrix2d::Zero();
-    for (size_t i = 0; i < taught_map_.size(); ++i) {
-      if (matched[i]) H += (taught_map_[i] - mean_p) * (nearest[i] - mean_q).transpose();
-    }
-    // Kabsch in 2D: the rotation that best turns the taught points onto their route points.
-    const double yaw = std::atan2(H(0, 1) - H(1, 0), H(0, 0) + H(1, 1));
-    R = Rot2(yaw);
-    t = mean_q - R * mean_p;
+    const std::optional<YawAlignment> a = AlignYawAndOffset(pairs);
+    if (!a) break;
+    R = Rot2(a->yaw_rad);
+    t = a->T_enu_odom.translation().head<2>();
   }
   rms_m_ = n_matched > 0 ? std::sqrt(sum2 / n_matched) : 0;
   const double n_fixed = static_cast<double>(std::count(fixed_.begin(), fixed_.end(), true));

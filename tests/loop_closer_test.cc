@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 
 #include "common/params.h"
 #include "common/units.h"
@@ -22,21 +21,7 @@ using test_features::FeatureScene;
 using test_features::Pose;
 
 // A 140 m street lined with buildings of random sizes on flat ground.
-FeatureScene Street() {
-  FeatureScene s;
-  s.AddGround(0.0);
-  std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (double side : {-1.0, 1.0}) {
-    for (double x = -70; x < 70;) {
-      const double width = 5 + 8 * u(rng), depth = 5 + 8 * u(rng), setback = 7 + 4 * u(rng);
-      const double y0 = side > 0 ? setback : -setback - depth;
-      s.AddBox({x, y0, 0}, {x + width, y0 + depth, 6 + 10 * u(rng)});
-      x += width + 2 + 5 * u(rng);
-    }
-  }
-  return s;
-}
+FeatureScene Street() { return test_features::BuildingStreet(11); }
 
 // Two walls 6 m apart and the road: nothing fixes the position along the corridor.
 FeatureScene Corridor() {

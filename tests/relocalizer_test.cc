@@ -7,7 +7,6 @@
 
 #include <Eigen/Geometry>
 #include <cstdio>
-#include <random>
 #include <vector>
 
 #include "tests/synthetic_features.h"
@@ -46,21 +45,7 @@ double Distance(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
 }
 
 // A street of buildings of random sizes, x from -70 to 70.
-FeatureScene Street() {
-  FeatureScene s;
-  s.AddGround(0.0);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  for (double side : {-1.0, 1.0}) {
-    for (double x = -70; x < 70;) {
-      const double width = 5 + 8 * u(rng), depth = 5 + 8 * u(rng), setback = 7 + 4 * u(rng);
-      const double y0 = side > 0 ? setback : -setback - depth;
-      s.AddBox({x, y0, 0}, {x + width, y0 + depth, 6 + 10 * u(rng)});
-      x += width + 2 + 5 * u(rng);
-    }
-  }
-  return s;
-}
+FeatureScene Street() { return test_features::BuildingStreet(5); }
 
 // The map's first keyframes are of a closed route's start; its last ones, of the way back to
 // it. Found at the start, the submap must hold both (by index it held only the first).

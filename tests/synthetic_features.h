@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "common/units.h"
@@ -106,6 +107,24 @@ inline Eigen::Isometry3d Pose(const Eigen::Vector3d& p, double yaw_deg, double p
                    .toRotationMatrix();
   T.translation() = p;
   return T;
+}
+
+// A 140 m street (x from -70 to 70) lined on both sides with buildings of random sizes on
+// flat ground; `seed` picks the buildings.
+inline FeatureScene BuildingStreet(uint64_t seed) {
+  FeatureScene s;
+  s.AddGround(0.0);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (double side : {-1.0, 1.0}) {
+    for (double x = -70; x < 70;) {
+      const double width = 5 + 8 * u(rng), depth = 5 + 8 * u(rng), setback = 7 + 4 * u(rng);
+      const double y0 = side > 0 ? setback : -setback - depth;
+      s.AddBox({x, y0, 0}, {x + width, y0 + depth, 6 + 10 * u(rng)});
+      x += width + 2 + 5 * u(rng);
+    }
+  }
+  return s;
 }
 
 }  // namespace test_features

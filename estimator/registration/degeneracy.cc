@@ -5,6 +5,7 @@
 
 #include "common/config_check.h"
 #include "common/units.h"
+#include "estimator/factors/pose_manifold.h"
 
 namespace galio {
 namespace {
@@ -80,19 +81,16 @@ Eigen::Isometry3d NonDegenerateCorrection(const Eigen::Isometry3d& predicted,
                                           const Eigen::Isometry3d& registered,
                                           const DegeneracyReport& report) {
   if (!report.degenerate) return registered;
+  // The step in the tangent the information (and so the report) is expressed in.
+  double x[kPoseSize], y[kPoseSize], corrected[kPoseSize];
   Eigen::Matrix<double, 6, 1> delta;
-  delta.head<3>() = registered.translation() - predicted.translation();
-  const Eigen::AngleAxisd dtheta(predicted.linear().transpose() * registered.linear());
-  delta.tail<3>() = dtheta.angle() * dtheta.axis();
+  PoseToArray(predicted, x);
+  PoseToArray(registered, y);
+  const PoseManifold manifold;
+  manifold.Minus(y, x, delta.data());
   delta = NonDegenerateProjection(report) * delta;
-  Eigen::Isometry3d T = predicted;
-  T.translation() += delta.head<3>();
-  const double angle = delta.tail<3>().norm();
-  if (angle > 0) {
-    T.linear() =
-        predicted.linear() * Eigen::AngleAxisd(angle, delta.tail<3>() / angle).toRotationMatrix();
-  }
-  return T;
+  manifold.Plus(x, delta.data(), corrected);
+  return PoseFromArray(corrected);
 }
 
 }  // namespace galio
